@@ -14,8 +14,9 @@
 
 #include "../harness/cotan.h"
 
-static int angle_defect_voronoi_compute(const mesh *m, const double *n, est_out *out)
+static int angle_defect_voronoi_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     (void) n;
     return cotan_defect_compute(m, out, COTAN_VORONOI);
 }

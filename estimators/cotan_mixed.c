@@ -11,8 +11,9 @@
 
 #include "../harness/cotan.h"
 
-static int cotan_mixed_compute(const mesh *m, const double *n, est_out *out)
+static int cotan_mixed_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     (void) n;
     return cotan_mean_compute(m, out, COTAN_MIXED);
 }

@@ -30,8 +30,9 @@ static void euler_fit_vertex(stablew_ws *ws, int deg, size_t i, est_out *out)
     t2_store(out, i, x[0] + D, x[0] - D, stablew_dir(ws, theta0));
 }
 
-static int euler_fit_compute(const mesh *m, const double *n, est_out *out)
+static int euler_fit_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     return stablew_compute(m, n, out, euler_fit_vertex);
 }
 

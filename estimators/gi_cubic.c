@@ -130,8 +130,9 @@ static void gi_vertex(const void *ctx, void *scratch, size_t i)
     t2_store(c->out, i, ev[0], ev[1], t2_dir(e1, e2, v));
 }
 
-static int gi_cubic_compute(const mesh *m, const double *n, est_out *out)
+static int gi_cubic_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     size_t cap = 3 * (size_t) (m->max_valence > 0 ? m->max_valence : 1);
     if (cap < GI_NCOEF)
         cap = GI_NCOEF;

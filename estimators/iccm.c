@@ -76,8 +76,9 @@ static double iccm_form(const double T[3][3], vec3 x, vec3 y)
     return s;
 }
 
-static int iccm_compute(const mesh *m, const double *n, est_out *out)
+static int iccm_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++) {
         double H = (double) NAN, K = (double) NAN, k1 = (double) NAN, k2 = (double) NAN;

@@ -18,8 +18,9 @@
 
 #include "../harness/fit.h"
 
-static int jet2_compute(const mesh *m, const double *n, est_out *out)
+static int jet2_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     (void) n;
     return fit_estimate(m, out, 2, 1, FIT_HOOD_RING2_CENTRE);
 }
@@ -28,6 +29,7 @@ const estimator est_jet2 = {
     .name = "jet2",
     .kind = EST_TENSOR,
     .compute = jet2_compute,
+    .rings = 2,
     .needs_normal = 0,
     .description = "degree-2 osculating jet over the two-ring, area-normal frame (Cazals and Pouget 2003)",
 };

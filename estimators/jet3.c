@@ -18,8 +18,9 @@
 
 #include "../harness/fit.h"
 
-static int jet3_compute(const mesh *m, const double *n, est_out *out)
+static int jet3_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     (void) n;
     return fit_estimate(m, out, 3, 1, FIT_HOOD_RING2_CENTRE);
 }
@@ -28,6 +29,7 @@ const estimator est_jet3 = {
     .name = "jet3",
     .kind = EST_TENSOR,
     .compute = jet3_compute,
+    .rings = 2,
     .needs_normal = 0,
     .description = "degree-3 osculating jet over the two-ring, area-normal frame (Cazals and Pouget 2003)",
 };

@@ -21,8 +21,9 @@ static vec3 angle_term(vec3 a, vec3 b)
     return v3_scale(c, atan2(s, v3_dot(a, b)) / s);
 }
 
-static int normal_angle_compute(const mesh *m, const double *n, est_out *out)
+static int normal_angle_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     (void) n;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++)

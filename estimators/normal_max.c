@@ -19,8 +19,9 @@ static vec3 max_term(vec3 a, vec3 b)
     return v3_scale(v3_cross(a, b), 1.0 / (v3_norm2(a) * v3_norm2(b)));
 }
 
-static int normal_max_compute(const mesh *m, const double *n, est_out *out)
+static int normal_max_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     (void) n;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++)

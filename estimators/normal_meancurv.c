@@ -23,8 +23,9 @@
 #include <float.h>
 #include <math.h>
 
-static int normal_meancurv_compute(const mesh *m, const double *n, est_out *out)
+static int normal_meancurv_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     (void) n;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++) {

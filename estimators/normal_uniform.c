@@ -13,8 +13,9 @@ static vec3 uniform_term(vec3 a, vec3 b)
     return v3_unit(v3_cross(a, b));
 }
 
-static int normal_uniform_compute(const mesh *m, const double *n, est_out *out)
+static int normal_uniform_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     (void) n;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++)

@@ -15,8 +15,9 @@
 
 #include "../harness/fit.h"
 
-static int quadric_compute(const mesh *m, const double *n, est_out *out)
+static int quadric_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     (void) n;
     return fit_estimate(m, out, 2, 0, FIT_HOOD_RING1_ELSE_RING2);
 }
@@ -25,6 +26,7 @@ const estimator est_quadric = {
     .name = "quadric",
     .kind = EST_TENSOR,
     .compute = quadric_compute,
+    .rings = 2,
     .needs_normal = 0,
     .description = "quadric height fit z = ax^2+bxy+cy^2+dx+ey, one-ring (two-ring fallback), area-normal frame",
 };

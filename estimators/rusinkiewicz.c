@@ -163,8 +163,9 @@ static void rz_face(const mesh *m, const double *n, size_t t, rz_face_t *F)
  * visited one after the other); a hit gives the same bits as recomputing.        */
 #define RZ_CACHE 64
 
-static int rusinkiewicz_compute(const mesh *m, const double *n, est_out *out)
+static int rusinkiewicz_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     /* Per vertex, the weighted sum of the tensors of its faces in its own frame.  No
      * per-face array: a face costs less to redo than its record costs to store. */
 #pragma omp parallel

@@ -48,8 +48,9 @@ static void stable_gauss_vertex(stablew_ws *ws, int deg, size_t i, est_out *out)
     out->K[i] = H * H - (x[1] * x[1] + x[2] * x[2]);
 }
 
-static int stable_gauss_compute(const mesh *m, const double *n, est_out *out)
+static int stable_gauss_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     return stablew_compute(m, n, out, stable_gauss_vertex);
 }
 

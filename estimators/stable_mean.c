@@ -29,8 +29,9 @@ static void stable_mean_vertex(stablew_ws *ws, int deg, size_t i, est_out *out)
     out->H[i] = H;
 }
 
-static int stable_mean_compute(const mesh *m, const double *n, est_out *out)
+static int stable_mean_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     return stablew_compute(m, n, out, stable_mean_vertex);
 }
 

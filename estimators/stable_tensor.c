@@ -56,8 +56,9 @@ static void stable_tensor_vertex(stablew_ws *ws, int deg, size_t i, est_out *out
     t2_taubin(out, i, M, ws->e1, ws->e2);
 }
 
-static int stable_tensor_compute(const mesh *m, const double *n, est_out *out)
+static int stable_tensor_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     return stablew_compute(m, n, out, stable_tensor_vertex);
 }
 

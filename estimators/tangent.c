@@ -11,8 +11,9 @@
 
 #include <math.h>
 
-static int tangent_compute(const mesh *m, const double *n, est_out *out)
+static int tangent_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++) {
         if (m->vflag[i] != 0) {

@@ -15,8 +15,9 @@
 
 #include "../harness/fan.h"
 
-static int tangent_beta_compute(const mesh *m, const double *n, est_out *out)
+static int tangent_beta_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     return fan_tangent_compute(m, n, out, 1, FAN_MEAN);
 }
 

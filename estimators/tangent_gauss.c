@@ -17,8 +17,9 @@
 
 #include "../harness/fan.h"
 
-static int tangent_gauss_compute(const mesh *m, const double *n, est_out *out)
+static int tangent_gauss_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     return fan_tangent_compute(m, n, out, 0, FAN_GAUSS);
 }
 

@@ -71,8 +71,9 @@ static void taubin_vertex(const void *ctx, void *scratch, size_t i)
     t2_taubin(c->out, i, M, e1, e2);
 }
 
-static int taubin_compute(const mesh *m, const double *n, est_out *out)
+static int taubin_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     taubin_ctx c = {m, n, out};
     int status;
     VLOOP_RUN(status, m, &c, taubin_alloc, free, taubin_vertex);

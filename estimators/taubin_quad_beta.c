@@ -24,8 +24,9 @@
 
 #include "../harness/tquad.h"
 
-static int taubin_quad_beta_compute(const mesh *m, const double *n, est_out *out)
+static int taubin_quad_beta_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     return tquad_compute(m, n, out, 1);
 }
 

@@ -44,7 +44,7 @@ static double *basic_run(const char *name, const mesh *m, const double *normals)
         o.H = a;
     else
         o.K = a;
-    CHECK(e->compute(m, e->needs_normal ? normals : NULL, &o) == HX_OK);
+    CHECK(est_compute_default(e, m, e->needs_normal ? normals : NULL, &o) == HX_OK);
     return a;
 }
 

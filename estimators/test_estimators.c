@@ -32,7 +32,7 @@ static result run(const estimator *e, const mesh *m, const double *normals)
     result r;
     memset(&r, 0, sizeof r);
     HX_ASSERT(est_out_alloc(e->kind, m->nv, &r.o) == HX_OK);
-    r.ok = e->compute(m, e->needs_normal ? normals : NULL, &r.o) == HX_OK;
+    r.ok = est_compute_default(e, m, e->needs_normal ? normals : NULL, &r.o) == HX_OK;
     return r;
 }
 

@@ -166,7 +166,7 @@ static void run_est(const char *name, const mesh *m, const double *n, est_out *o
     const estimator *e = est_find(name);
     HX_ASSERT(e != NULL && e->kind == EST_TENSOR);
     out_alloc(m->nv, o);
-    HX_ASSERT(e->compute(m, e->needs_normal ? n : NULL, o) == HX_OK);
+    HX_ASSERT(est_compute_default(e, m, e->needs_normal ? n : NULL, o) == HX_OK);
 }
 
 /* Estimate of `name` at the exactness vertex against the graph's truth there. */

@@ -52,7 +52,7 @@ static const char *const tq_names[] = {"stable_mean", "stable_gauss", "stable_te
 static void tq_run(const estimator *e, const mesh *m, const double *n, est_out *o)
 {
     HX_ASSERT(est_out_alloc(e->kind, m->nv, o) == HX_OK);
-    CHECK(e->compute(m, n, o) == HX_OK);
+    CHECK(est_compute_default(e, m, n, o) == HX_OK);
 }
 
 static const estimator *tq_find(const char *name)

@@ -38,7 +38,7 @@ static int tt_run(const char *name, const mesh *m, const double *n, est_out *o)
         return -1;
     }
     HX_ASSERT(est_out_alloc(e->kind, m->nv, o) == HX_OK);
-    int rc = e->compute(m, n, o);
+    int rc = est_compute_default(e, m, n, o);
     CHECK(rc == HX_OK);
     return rc;
 }

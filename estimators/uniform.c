@@ -40,8 +40,9 @@
  * It must not keep state between calls, must not allocate per vertex, and must give
  * the same numbers whatever the thread count.  Return HX_OK, or an HX_E* code
  * through HX_ERROR (e.g. out of memory for scratch); per-vertex failures are NaN. */
-static int uniform_compute(const mesh *m, const double *n, est_out *out)
+static int uniform_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
     /* Vertices are independent, so one OpenMP loop over them; every variable that
      * changes per vertex is declared inside the loop (private to its thread), so
      * the result cannot depend on the thread count.                              */

@@ -78,11 +78,11 @@ typedef struct {
 typedef struct {
     int nspec;
     est_spec spec[EVAL_MAX];
-    char prefix[EVAL_MAX][112];
+    char prefix[EVAL_MAX][EST_LABEL_MAX];
     est_out out[EVAL_MAX];
     double secs[EVAL_MAX];
     int ncache;                       /* normal fields from normal estimators */
-    const estimator *cache_e[EVAL_MAX];
+    const char *cache_e[EVAL_MAX]; /* source labels */
     est_out cache[EVAL_MAX];
     double *n_file;                   /* the file's normals (normalised), or NULL */
     size_t bad_n;                     /* zero or non-finite normals in the file */
@@ -191,33 +191,25 @@ static const char *normal_list(char *buf, size_t size, const char **first)
     return buf;
 }
 
-/* Parse the comma-separated specs and give each a unique output prefix. */
+/* Parse the specs (est_spec_list) and give each a unique output prefix: its label
+ * with every character outside [a-z0-9_] written as '_' ("tangent@normal_max" ->
+ * tangent_normal_max; with the exact normal, the name alone).                 */
 static int eval_parse_specs(const char *text, const char *source, eval_state *st)
 {
-    char buf[4096];
-    if (strlen(text) >= sizeof buf)
-        HX_ERROR(HX_EINVAL, "eval: --estimators list too long");
-    snprintf(buf, sizeof buf, "%s", text);
-    st->nspec = 0;
-    for (char *save = NULL, *tok = strtok_r(buf, ", \t", &save); tok;
-         tok = strtok_r(NULL, ", \t", &save)) {
-        if (st->nspec == EVAL_MAX)
-            HX_ERROR(HX_EINVAL, "eval: more than %d estimators", EVAL_MAX);
-        est_spec *sp = st->spec + st->nspec;
-        if (est_spec_parse(tok, source, sp))
-            return HX_EINVAL;
-        char *pre = st->prefix[st->nspec];
-        if (sp->normal)
-            snprintf(pre, sizeof st->prefix[0], "%s_%s", sp->e->name, sp->normal->name);
-        else
-            snprintf(pre, sizeof st->prefix[0], "%s", sp->e->name);
-        for (int k = 0; k < st->nspec; k++)
+    if (est_spec_list("eval: --estimators", text, source, st->spec, NULL, EVAL_MAX, &st->nspec))
+        return HX_EINVAL;
+    for (int i = 0; i < st->nspec; i++) {
+        const est_spec *sp = st->spec + i;
+        char *pre = st->prefix[i];
+        snprintf(pre, sizeof st->prefix[0], "%s", sp->normal ? sp->label : sp->name);
+        for (char *p = pre; *p; p++)
+            if (!((*p >= 'a' && *p <= 'z') || (*p >= '0' && *p <= '9') || *p == '_'))
+                *p = '_';
+        for (int k = 0; k < i; k++)
             if (strcmp(st->prefix[k], pre) == 0)
-                HX_ERROR(HX_EINVAL, "eval: estimator '%s' is given twice (outputs %s_*)", tok, pre);
-        st->nspec++;
+                HX_ERROR(HX_EINVAL, "eval: estimators '%s' and '%s' would both write %s_*", st->spec[k].label,
+                         sp->label, pre);
     }
-    if (st->nspec == 0)
-        HX_ERROR(HX_EINVAL, "eval: --estimators '%s' names no estimator", text);
     return HX_OK;
 }
 
@@ -351,13 +343,13 @@ static int eval_normals_for(eval_state *st, int k, const mesh *m, const double *
         return HX_OK;
     }
     int c = 0;
-    while (c < st->ncache && st->cache_e[c] != sp->normal)
+    while (c < st->ncache && strcmp(st->cache_e[c], sp->source) != 0)
         c++;
     if (c == st->ncache) {
         double secs;
-        st->cache_e[c] = sp->normal;
+        st->cache_e[c] = sp->source;
         st->ncache++;
-        if (est_run(sp->normal, m, NULL, st->cache + c, &secs))
+        if (est_run(sp->normal, sp->npar, m, NULL, 1, st->cache + c, &secs))
             return HX_EINVAL;
     }
     *n = st->cache[c].n;
@@ -369,7 +361,7 @@ static int eval_run(const eval_args *a, eval_state *st, const mesh *m)
     size_t interior = mesh_interior_count(m);
     for (int k = 0; k < st->nspec; k++) {
         const double *n;
-        if (eval_normals_for(st, k, m, &n) || est_run(st->spec[k].e, m, n, st->out + k, st->secs + k))
+        if (eval_normals_for(st, k, m, &n) || est_run(st->spec[k].e, st->spec[k].par, m, n, 0, st->out + k, st->secs + k))
             return HX_EINVAL;
         const est_out *o = st->out + k;
         const double *first = o->n ? o->n : o->H ? o->H : o->K;

@@ -219,7 +219,7 @@ static void write_row(FILE *out, const row_ctx *c, const est_spec *s, int q, con
                       const met_stats *st)
 {
     fprintf(out, "%s\t%s\t%s\t%s\t%g\t%.9g\t%zu\t%zu\t%s\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%zu\t%zu\t%zu\t%.6f\t%.6f\t%d",
-            s->e->name, est_spec_source(s), qnames[q], c->surface, c->rho, c->h, n->vertices, st->n, n->seed,
+            s->name, est_spec_source(s), qnames[q], c->surface, c->rho, c->h, n->vertices, st->n, n->seed,
             st->rms, st->mean, st->max, st->median, st->p99, st->nonfinite, n->nf_b, n->skipped, n->secs,
             1e6 * n->secs / (double) n->vertices, n->threads);
     fprintf(out, "\t%s\t%s\t%g\t%g\t%.6g\t%.4f\t%.4f\t%d\t%d\n", c->sampler, c->noise, c->sigma, c->power,
@@ -306,7 +306,7 @@ static void write_hist(const study *st, const mesh_ctx *mc, const est_spec *s, i
         gsl_histogram_increment(g, v);
     }
     for (size_t b = 0; b < g->n; b++)
-        fprintf(st->hist, "%s\t%s\t%s\t%s\t%g\t%.9g\t%s\t%.9g\t%.9g\t%.0f\n", s->e->name,
+        fprintf(st->hist, "%s\t%s\t%s\t%s\t%g\t%.9g\t%s\t%.9g\t%.9g\t%.0f\n", s->name,
                 est_spec_source(s), qnames[q], mc->sf->name, mc->ctx.rho, mc->info.h, mc->seed,
                 g->range[b], g->range[b + 1], g->bin[b]);
     gsl_histogram_free(g);
@@ -400,7 +400,7 @@ static int score_cell(study *st, const mesh_ctx *mc, int k, const est_out *o, do
 static int run_mesh_specs(study *st, const mesh_ctx *mc, run_event *ev)
 {
     const run_exp *x = st->x;
-    const estimator *ncache_e[RUN_MAX];
+    const char *ncache_e[RUN_MAX]; /* source labels: a source with its parameters */
     est_out ncache[RUN_MAX];
     int ncached = 0, rc = HX_OK;
     for (int k = 0; k < st->nsel && !rc; k++) {
@@ -408,13 +408,13 @@ static int run_mesh_specs(study *st, const mesh_ctx *mc, run_event *ev)
         const double *nin = mc->t->n;
         if (s->e->needs_normal && s->normal) {
             int c = 0;
-            while (c < ncached && ncache_e[c] != s->normal)
+            while (c < ncached && strcmp(ncache_e[c], s->source) != 0)
                 c++;
             if (c == ncached) {
                 double ns;
-                if ((rc = est_run(s->normal, mc->m, NULL, &ncache[c], &ns)))
+                if ((rc = est_run(s->normal, s->npar, mc->m, NULL, 1, &ncache[c], &ns)))
                     break;
-                ncache_e[ncached++] = s->normal;
+                ncache_e[ncached++] = s->source;
             }
             nin = ncache[c].n;
         }
@@ -424,7 +424,7 @@ static int run_mesh_specs(study *st, const mesh_ctx *mc, run_event *ev)
             st->mon->cell(st->mon->ctx, ev, 0);
         est_out o;
         double secs;
-        rc = est_run(s->e, mc->m, nin, &o, &secs);
+        rc = est_run(s->e, s->par, mc->m, nin, 0, &o, &secs);
         if (st->mon && st->mon->cell)
             st->mon->cell(st->mon->ctx, ev, 1);
         if (rc)

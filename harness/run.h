@@ -91,7 +91,7 @@ typedef struct {
     char normals[64];
     int nspec;
     est_spec spec[RUN_MAX];
-    char spec_text[RUN_MAX][96];
+    char spec_text[RUN_MAX][EST_LABEL_MAX]; /* each spec as written, sweeps expanded */
     unsigned quantities;            /* bit (1 << Q_x); 0 = all */
     double umbilic;
     int threads;

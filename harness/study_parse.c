@@ -337,7 +337,7 @@ static const struct {
     {"sigma", k_sigma, "noise standard deviation(s) in units of h^noise_power"},
     {"noise_power", k_power, "exponent(s) of h in the noise's standard deviation (default 1)"},
     {"seeds", k_seeds, "generator seeds in [1, 4294967295] (default 1)"},
-    {"estimators", k_estimators, "estimator specs NAME or NAME@NORMAL_SOURCE"},
+    {"estimators", k_estimators, "estimator specs NAME[(P=V,...)][@SOURCE]; P=A|B|C sweeps P"},
     {"normals", k_normals, "normal source of specs written without @ (default exact)"},
     {"quantities", k_quantities, "report only these: H K k1 k2 theta normal (default all)"},
     {"umbilic", k_umbilic, "theta skips vertices with |k1 - k2| below this (default 1e-3)"},
@@ -498,21 +498,10 @@ static int apply_noise_keys(run_exp *x, const int *have, const char *name)
 
 static int apply_specs(run_exp *x, pctx *c, const char *name)
 {
-    char *tok[RUN_MAX];
     char where[600];
-    snprintf(where, sizeof where, "%s:%d", name, c->spec_line);
-    if (split(where, "estimators", c->specs, tok, &x->nspec))
+    snprintf(where, sizeof where, "%s:%d: estimators", name, c->spec_line);
+    if (est_spec_list(where, c->specs, x->normals, x->spec, x->spec_text, RUN_MAX, &x->nspec))
         return HX_EINVAL;
-    for (int i = 0; i < x->nspec; i++) {
-        if (QUIET(est_spec_parse(tok[i], x->normals, &x->spec[i])))
-            HX_ERROR(HX_EINVAL, "%s: estimators: %s", where, hx_last_error());
-        if (strlen(tok[i]) >= sizeof x->spec_text[i])
-            HX_ERROR(HX_EINVAL, "%s: estimators: '%s' is too long", where, tok[i]);
-        snprintf(x->spec_text[i], sizeof x->spec_text[i], "%s", tok[i]);
-        for (int j = 0; j < i; j++)
-            if (strcmp(x->spec[j].label, x->spec[i].label) == 0)
-                HX_ERROR(HX_EINVAL, "%s: estimators: '%s' listed twice", where, tok[i]);
-    }
     if (x->dump[0]) {
         int found = 0;
         for (int i = 0; i < x->nspec; i++)

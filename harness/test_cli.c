@@ -178,7 +178,7 @@ static void test_bad_values(void)
         {"--surface", "nosuch", "unknown surface 'nosuch'", "expgraph"},
         {"--estimators", "tangent,nosuch", "--estimators: unknown estimator 'nosuch'", "cotan_mixed"},
         {"--estimators", "cotan_mixed@exact", "--estimators", "uses no normal"},
-        {"--estimators", "tangent@cotan_mixed", "--estimators", "not a normal one"},
+        {"--estimators", "tangent@cotan_mixed", "--estimators", "yields no normal"},
         {"--h", "-1", "--h", "'-1'"},
         {"--h", "0.1,abc", "--h", "'abc'"},
         {"--h", "nan", "--h", "'nan'"},
@@ -676,7 +676,7 @@ static double *estimate_all(const estimator *e, const mesh *m, const double *n, 
 #else
     (void) nthreads;
 #endif
-    CHECK(e->compute(m, e->needs_normal ? n : NULL, &o) == HX_OK);
+    CHECK(est_compute_default(e, m, e->needs_normal ? n : NULL, &o) == HX_OK);
     return b;
 }
 
@@ -733,7 +733,7 @@ static double uniform_at0(mesh *m)
         H[i] = 12345.0;
     est_out o = {0};
     o.H = H;
-    CHECK(e->compute(m, n, &o) == HX_OK);
+    CHECK(est_compute_default(e, m, n, &o) == HX_OK);
     double h0 = H[0];
     CHECK(isnan(H[1]));    /* a boundary vertex of the fan */
     free(n);
@@ -786,7 +786,7 @@ static void test_uniform(void)
     }
     est_out o = {0};
     o.H = Hs;
-    CHECK(e->compute(s, n, &o) == HX_OK);
+    CHECK(est_compute_default(e, s, n, &o) == HX_OK);
     double worst = 0.0;
     for (size_t i = 0; i < s->nv; i++)
         worst = fmax(worst, isfinite(Hs[i]) ? fabs(Hs[i] - 1.0 / r) : INFINITY);

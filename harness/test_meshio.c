@@ -488,12 +488,12 @@ static void test_commands(void)
         int eq_t = 1, eq_c = 1, fin = 1, eq_f = 1;
         for (size_t i = 0; i < nv; i++)
             H[i] = (double) NAN;
-        est_find("tangent")->compute(m, nf_, &o);
+        est_compute_default(est_find("tangent"), m, nf_, &o);
         for (size_t i = 0; i < nv; i++)
             eq_t &= same_value(H[i], evv[1][i]);
         for (size_t i = 0; i < nv; i++)
             H[i] = (double) NAN;
-        est_find("cotan_mixed")->compute(m, NULL, &o);
+        est_compute_default(est_find("cotan_mixed"), m, NULL, &o);
         for (size_t i = 0; i < nv; i++) {
             eq_c &= same_value(H[i], evv[0][i]);
             eq_f &= evv[3][i] == m->vflag[i];

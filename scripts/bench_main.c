@@ -412,7 +412,7 @@ static int time_estimator(const estimator *e, const mesh *m, const double *n, es
     int runs = R;
     for (int r = 0; r < runs; r++) {
         double t0 = hx_now();
-        int rc = e->compute(m, e->needs_normal ? n : NULL, o);
+        int rc = est_compute_default(e, m, e->needs_normal ? n : NULL, o);
         t[r] = hx_now() - t0;
         if (rc) {
             snprintf(row->status, sizeof row->status, "failed");
@@ -430,8 +430,9 @@ static int time_estimator(const estimator *e, const mesh *m, const double *n, es
 /* The touch floor: every vertex reads its normal and its one-ring's positions and
  * writes three doubles (the data a normal estimator or tangent moves, with next to
  * no arithmetic: the sums keep the loads from being optimised away).               */
-static int touch_compute(const mesh *m, const double *n, est_out *out)
+static int touch_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
+    (void) par;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++) {
         double acc = m->x[3 * i];
@@ -769,7 +770,8 @@ static int bench_table1(const char *exp_path, const char *out_path, int R)
         const double *n = tr.n;
         est_out nout = {0}, o;
         if (sp->e->needs_normal && sp->normal) {
-            if ((rc = est_out_alloc(EST_NORMAL, m->nv, &nout)) != 0 || (rc = sp->normal->compute(m, NULL, &nout)) != 0)
+            if ((rc = est_out_alloc_n(sp->normal->kind, 1, m->nv, &nout)) != 0 ||
+                (rc = sp->normal->compute(m, NULL, sp->npar, &nout)) != 0)
                 break;
             n = nout.n;
         }
@@ -780,7 +782,7 @@ static int bench_table1(const char *exp_path, const char *out_path, int R)
         double t[BENCH_MAXREP], med, lo, hi;
         for (int r = 0; r < R && !rc; r++) {
             double t0 = hx_now();
-            rc = sp->e->compute(m, sp->e->needs_normal ? n : NULL, &o);
+            rc = sp->e->compute(m, sp->e->needs_normal ? n : NULL, sp->par, &o);
             t[r] = hx_now() - t0;
         }
         est_out_free(&o);

@@ -31,7 +31,7 @@ static void run_one(const estimator *e, const mesh *m, const double *n)
     est_out o;
     if (est_out_alloc(e->kind, m->nv, &o) != HX_OK)
         return;
-    e->compute(m, e->needs_normal ? n : NULL, &o);
+    est_compute_default(e, m, e->needs_normal ? n : NULL, &o);
     est_out_free(&o);
 }
 
@@ -77,7 +77,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             o.n = n;
             for (size_t i = 0; i < 3 * m->nv; i++)
                 n[i] = (double) NAN;
-            ne->compute(m, NULL, &o);
+            est_compute_default(ne, m, NULL, &o);
             const char *skip = getenv("FUZZ_SKIP");
             for (const estimator *const *e = est_registry; *e; e++) {
                 size_t len = strlen((*e)->name);
