@@ -159,6 +159,12 @@ double samp_wrap(double x, double a, double L)
 
 void samp_eval_positions(const surface *s, const double *par, mesh *m)
 {
+    if (s->position) {
+#pragma omp parallel for schedule(static)
+        for (long i = 0; i < (long) m->nv; i++)
+            s->position(par, m->uv[2 * i], m->uv[2 * i + 1], m->x + 3 * i);
+        return;
+    }
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++) {
         surf_point p;

@@ -43,6 +43,16 @@ static void catenoid_eval(const double *par, double u, double v, surf_point *p)
     shape_from_derivs(xu, xv, xuu, xuv, xvv, p);
 }
 
+/* x alone: the same expressions as catenoid_eval, so the same bits. */
+static void catenoid_position(const double *par, double u, double v, double x[3])
+{
+    double c = par[0];
+    double ch = cosh(v / c);
+    x[0] = c * ch * cos(u);
+    x[1] = c * ch * sin(u);
+    x[2] = v;
+}
+
 const surface surf_catenoid = {
     .name = "catenoid",
     .description = "catenoid (c cosh(v/c) cos u, c cosh(v/c) sin u, v), c = 1, v in [-1, 1], "
@@ -54,4 +64,5 @@ const surface surf_catenoid = {
     .par_default = {1.0},
     .check = catenoid_check,
     .eval = catenoid_eval,
+    .position = catenoid_position,
 };

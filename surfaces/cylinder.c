@@ -41,6 +41,15 @@ static void cylinder_eval(const double *par, double u, double v, surf_point *p)
     shape_from_derivs(xu, xv, xuu, xuv, xvv, p);
 }
 
+/* x alone: the same expressions as cylinder_eval, so the same bits. */
+static void cylinder_position(const double *par, double u, double v, double x[3])
+{
+    double r = par[0];
+    x[0] = r * cos(u);
+    x[1] = r * sin(u);
+    x[2] = v;
+}
+
 const surface surf_cylinder = {
     .name = "cylinder",
     .description = "cylinder (r cos u, r sin u, v), r = 1, v in [-1, 1], u periodic, "
@@ -52,4 +61,5 @@ const surface surf_cylinder = {
     .par_default = {1.0},
     .check = cylinder_check,
     .eval = cylinder_eval,
+    .position = cylinder_position,
 };

@@ -53,6 +53,16 @@ static void ellipsoid_eval(const double *par, double u, double v, surf_point *p)
     shape_from_derivs(xu, xv, xuu, xuv, xvv, p);
 }
 
+/* x alone: the same expressions as ellipsoid_eval, so the same bits. */
+static void ellipsoid_position(const double *par, double u, double v, double x[3])
+{
+    double a = par[0], b = par[1], c = par[2];
+    double cv = cos(v);
+    x[0] = a * cv * cos(u);
+    x[1] = b * cv * sin(u);
+    x[2] = c * sin(v);
+}
+
 const surface surf_ellipsoid = {
     .name = "ellipsoid",
     .description = "ellipsoid band (a cos v cos u, b cos v sin u, c sin v), a = 1.5, b = 1, "
@@ -65,4 +75,5 @@ const surface surf_ellipsoid = {
     .par_default = {1.5, 1.0, 0.7},
     .check = ellipsoid_check,
     .eval = ellipsoid_eval,
+    .position = ellipsoid_position,
 };

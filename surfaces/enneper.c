@@ -38,10 +38,21 @@ static void enneper_eval(const double *par, double u, double v, surf_point *p)
     shape_from_derivs(xu, xv, xuu, xuv, xvv, p);
 }
 
+/* x alone: the same expressions as enneper_eval, so the same bits. */
+static void enneper_position(const double *par, double u, double v, double x[3])
+{
+    (void) par;
+    double uu = u * u, vv = v * v;
+    x[0] = u - uu * u / 3.0 + u * vv;
+    x[1] = v - vv * v / 3.0 + v * uu;
+    x[2] = uu - vv;
+}
+
 const surface surf_enneper = {
     .name = "enneper",
     .description = "Enneper (u - u^3/3 + u v^2, v - v^3/3 + v u^2, u^2 - v^2) on [-1,1]^2, "
                    "H = 0 (paper Fig. 4 bottom)",
     .u0 = -1.0, .u1 = 1.0, .v0 = -1.0, .v1 = 1.0,
     .eval = enneper_eval,
+    .position = enneper_position,
 };

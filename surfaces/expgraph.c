@@ -28,6 +28,14 @@ static void expgraph_eval(const double *par, double x, double y, surf_point *p)
     shape_graph(x, y, f, 2.0 * f, g * f, 4.0 * f, 2.0 * g * f, (g * g - 2.0) * f, p);
 }
 
+/* x alone: the same expressions as expgraph_eval, so the same bits. */
+static void expgraph_position(const double *par, double u, double v, double x[3])
+{
+    x[0] = u;
+    x[1] = v;
+    x[2] = par[0] * exp(2.0 * u + v - v * v);
+}
+
 const surface surf_expgraph = {
     .name = "expgraph",
     .description = "graph z = c exp(2x + y - y^2) on [-2,1] x [-2,2], c = 0.1 (paper Fig. 4 top)",
@@ -37,4 +45,5 @@ const surface surf_expgraph = {
     .par_default = {0.1},
     .check = expgraph_check,
     .eval = expgraph_eval,
+    .position = expgraph_position,
 };

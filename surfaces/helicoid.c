@@ -43,6 +43,14 @@ static void helicoid_eval(const double *par, double u, double v, surf_point *p)
     shape_from_derivs(xu, xv, xuu, xuv, xvv, p);
 }
 
+/* x alone: the same expressions as helicoid_eval, so the same bits. */
+static void helicoid_position(const double *par, double u, double v, double x[3])
+{
+    x[0] = u * cos(v);
+    x[1] = u * sin(v);
+    x[2] = par[0] * v;
+}
+
 const surface surf_helicoid = {
     .name = "helicoid",
     .description = "helicoid (u cos v, u sin v, c v), c = 1, u in [-1, 1], v in [-pi/2, pi/2], "
@@ -53,4 +61,5 @@ const surface surf_helicoid = {
     .par_default = {1.0},
     .check = helicoid_check,
     .eval = helicoid_eval,
+    .position = helicoid_position,
 };

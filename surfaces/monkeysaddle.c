@@ -20,9 +20,19 @@ static void monkeysaddle_eval(const double *par, double x, double y, surf_point 
     shape_graph(x, y, f, fx, fy, 6.0 * x, -6.0 * y, -6.0 * x, p);
 }
 
+/* x alone: the same expressions as monkeysaddle_eval, so the same bits. */
+static void monkeysaddle_position(const double *par, double u, double v, double x[3])
+{
+    (void) par;
+    x[0] = u;
+    x[1] = v;
+    x[2] = u * u * u - 3.0 * u * v * v;
+}
+
 const surface surf_monkeysaddle = {
     .name = "monkeysaddle",
     .description = "monkey saddle graph z = x^3 - 3 x y^2 on [-1,1]^2, flat point at the origin",
     .u0 = -1.0, .u1 = 1.0, .v0 = -1.0, .v1 = 1.0,
     .eval = monkeysaddle_eval,
+    .position = monkeysaddle_position,
 };

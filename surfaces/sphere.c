@@ -68,6 +68,16 @@ static int sphere_project(const double *par, const double x[3], double *u, doubl
     return HX_OK;
 }
 
+/* x alone: the same expressions as sphere_eval, so the same bits. */
+static void sphere_position(const double *par, double u, double v, double x[3])
+{
+    double r = par[0];
+    double cv = cos(v);
+    x[0] = r * (cv * cos(u));
+    x[1] = r * (cv * sin(u));
+    x[2] = r * sin(v);
+}
+
 const surface surf_sphere = {
     .name = "sphere",
     .description = "sphere band r (cos v cos u, cos v sin u, sin v), r = 1, latitude v in "
@@ -80,5 +90,6 @@ const surface surf_sphere = {
     .par_default = {1.0},
     .check = sphere_check,
     .eval = sphere_eval,
+    .position = sphere_position,
     .project = sphere_project,
 };

@@ -53,6 +53,9 @@ typedef struct surface {
     int (*check)(const double *par);
     /* Everything at (u, v). */
     void (*eval)(const double *par, double u, double v, surf_point *p);
+    /* Optional: the position alone, bit-identical to eval's x (samplers need only
+     * x, and the full truth costs several times more); NULL: eval is used.     */
+    void (*position)(const double *par, double u, double v, double x[3]);
     /* Optional: the parameter point of a point x on the surface (for samplings that
      * move points in space and re-project); NULL when not available.            */
     int (*project)(const double *par, const double x[3], double *u, double *v);

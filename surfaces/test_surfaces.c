@@ -411,6 +411,27 @@ static void check_table(const surface *s, double *par)
     EXPECT(&w, "defaults are valid", surf_params(s, NULL, par) == HX_OK);
 }
 
+/* position(), where given, is eval's x to the bit, inside the domain and a little
+ * outside it (perturbed boundary samples), for both parameter sets.             */
+static void check_position(const surface *s, const double *par)
+{
+    if (!s->position)
+        return;
+    where w = {s, (double) NAN, (double) NAN};
+    int same = 1;
+    for (int i = -2; i <= 22 && same; i++)
+        for (int j = -2; j <= 22 && same; j++) {
+            double u = s->u0 + (s->u1 - s->u0) * (i + 0.31 * j / 22.0) / 20.0;
+            double v = s->v0 + (s->v1 - s->v0) * (j + 0.17 * i / 22.0) / 20.0;
+            surf_point p;
+            double x[3];
+            s->eval(par, u, v, &p);
+            s->position(par, u, v, x);
+            same = memcmp(x, p.x, sizeof x) == 0;
+        }
+    EXPECT(&w, "position() is eval's x bit for bit", same);
+}
+
 /* ---- the battery and the one-off checks ------------------------------------ */
 
 static void battery(void)
@@ -436,6 +457,7 @@ static void battery(void)
                 for (int j = 0; j < 4; j++)
                     check_point(s, q, s->u0 + frac[i] * (s->u1 - s->u0),
                                 s->v0 + frac[j] * (s->v1 - s->v0), ws);
+            check_position(s, q);
         }
         check_domain(s, par);
         check_orientation(s, par);

@@ -52,6 +52,16 @@ static void torus_eval(const double *par, double u, double v, surf_point *p)
     shape_from_derivs(xu, xv, xuu, xuv, xvv, p);
 }
 
+/* x alone: the same expressions as torus_eval, so the same bits. */
+static void torus_position(const double *par, double u, double v, double x[3])
+{
+    double R = par[0], r = par[1];
+    double rho = R + r * cos(v);
+    x[0] = rho * cos(u);
+    x[1] = rho * sin(u);
+    x[2] = r * sin(v);
+}
+
 const surface surf_torus = {
     .name = "torus",
     .description = "torus ((R + r cos v) cos u, (R + r cos v) sin u, r sin v), R = 2, r = 1, "
@@ -64,4 +74,5 @@ const surface surf_torus = {
     .par_default = {2.0, 1.0},
     .check = torus_check,
     .eval = torus_eval,
+    .position = torus_position,
 };
