@@ -6,8 +6,9 @@
  * fan.  A manifold fan is one chain: closed when every a has exactly one
  * successor and one predecessor, open when exactly one vertex has no
  * predecessor (the start Q_0).  Anything else is flagged MESH_NONMANIFOLD.
- * The work per vertex is O(valence^2) on a fan of valence m, with m bounded in
- * practice; total work O(nv + nf).                                              */
+ * The work per vertex is O(valence^2) on a fan of valence m (about m^2 / 2
+ * comparisons for a closed fan), with m bounded in practice; total work
+ * O(nv + nf).                                              */
 #include "mesh.h"
 
 #include "hx.h"
@@ -56,6 +57,15 @@ void mesh_free(mesh *m)
     free(m->uv);
     free(m->f);
     free(m);
+}
+
+/* The first l < deg with key[l] == v, or -1. */
+static inline int fan_find(const int *key, int deg, int v)
+{
+    for (int l = 0; l < deg; l++)
+        if (key[l] == v)
+            return l;
+    return -1;
 }
 
 int mesh_need_rings(mesh *m)
@@ -145,49 +155,51 @@ int mesh_need_rings(mesh *m)
             b[k] = ft[(c + 2) % 3];
             used[k] = 0;
         }
-        /* The start: a link whose a is nobody's b (open fan); else link 0. */
-        int start = -1, nstart = 0, bad = 0;
-        for (int k = 0; k < deg; k++) {
-            int has_pred = 0, nsucc = 0;
-            for (int l = 0; l < deg; l++) {
-                if (b[l] == a[k])
-                    has_pred++;
-                if (a[l] == a[k])
-                    nsucc++;
+        /* Walk the links from link 0, each to its successor (the first link whose a
+         * is this one's b).  A closed fan comes back to link 0; an open one stops
+         * at its end, and is walked again from its start, found by walking back
+         * (the first link whose b is this one's a) from link 0.  A fan that is not
+         * one chain (two links with the same a or b, or several components) leaves
+         * a link unvisited, so the count test below flags it.                    */
+        int *r = m->ring + pos, *rf = m->ring_face + pos;
+        int start = 0, open = 0, count = 0, k = 0, bad = 0;
+        for (int pass = 0; pass < 2; pass++) {
+            for (int l = 0; l < deg; l++)
+                used[l] = 0;
+            count = 0;
+            k = start;
+            open = 0;
+            while (k >= 0 && !used[k]) {
+                used[k] = 1;
+                r[count] = a[k];
+                rf[count] = fi[k];
+                count++;
+                int next = fan_find(a, deg, b[k]);
+                if (next < 0) { /* open end: b[k] closes the fan */
+                    r[count] = b[k];
+                    rf[count] = -1;
+                    count++;
+                    open = 1;
+                }
+                k = next;
             }
-            if (nsucc > 1 || has_pred > 1)
+            if (!open || pass == 1)
+                break;
+            /* Open: back from link 0 to the link nobody precedes. */
+            int steps = 0, p;
+            start = 0;
+            while ((p = fan_find(b, deg, a[start])) >= 0 && steps++ < deg)
+                start = p;
+            if (p >= 0) {
                 bad = 1;
-            if (!has_pred) {
-                start = k;
-                nstart++;
+                break;
             }
+            if (start == 0)
+                break; /* the walk already began at the start */
         }
-        if (bad || nstart > 1) {
+        if (bad) {
             m->vflag[i] = MESH_NONMANIFOLD;
             continue;
-        }
-        int open = nstart == 1;
-        if (!open)
-            start = 0;
-        int k = start, count = 0;
-        int *r = m->ring + pos, *rf = m->ring_face + pos;
-        while (k >= 0 && !used[k]) {
-            used[k] = 1;
-            r[count] = a[k];
-            rf[count] = fi[k];
-            count++;
-            int next = -1;
-            for (int l = 0; l < deg; l++)
-                if (a[l] == b[k]) {
-                    next = l;
-                    break;
-                }
-            if (next < 0) { /* open end: b[k] closes the fan */
-                r[count] = b[k];
-                rf[count] = -1;
-                count++;
-            }
-            k = next;
         }
         if ((open && count != deg + 1) || (!open && (count != deg || k != start))) {
             m->vflag[i] = MESH_NONMANIFOLD; /* several components in one fan */
