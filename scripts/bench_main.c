@@ -79,6 +79,7 @@
  * Exit status 0 (targets are recorded, not asserted), 1 on an error, 2 usage.   */
 #include "../estimators/estimator.h"
 #include "../harness/hx.h"
+#include "../harness/num.h"
 #include "../harness/mesh.h"
 #include "../harness/metrics.h"
 #include "../harness/out.h"
@@ -1004,15 +1005,28 @@ static int usage(const char *msg)
     return 2;
 }
 
+/* An integer option in [lo, hi] through the one number parser (num.h). */
+static int opt_int(const char *opt, const char *text, long lo, long hi, int *v)
+{
+    char what[64];
+    long x;
+    snprintf(what, sizeof what, "bench: %s", opt);
+    if (num_long(what, text, lo, hi, &x))
+        return HX_EINVAL;
+    *v = (int) x;
+    return HX_OK;
+}
+
 static int parse_sizes(const char *s, bench_opts *bo)
 {
     bo->nsize = 0;
     char buf[512];
+    if (strlen(s) >= sizeof buf)
+        return 1;
     snprintf(buf, sizeof buf, "%s", s);
     for (char *save = NULL, *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-        char *end;
-        double v = strtod(t, &end);
-        if (*end || !(v >= 100.0 && v <= 1e9) || bo->nsize == BENCH_MAXSIZE)
+        double v;
+        if (num_double_q(t, 100.0, 1e9, &v) || bo->nsize == BENCH_MAXSIZE)
             return 1;
         bo->size[bo->nsize++] = v;
     }
@@ -1055,18 +1069,18 @@ int main(int argc, char **argv)
         case 'o': output = optarg; break;
         case 't': t1 = optarg; break;
         case 'u': t1out = optarg; break;
-        case 'v': t1rep = atoi(optarg); break;
+        case 'v': if (opt_int("--table1-repeats", optarg, 1, BENCH_MAXREP, &t1rep)) return 2; break;
         case 's':
             if (parse_sizes(optarg, &bo))
                 return usage("--sizes: want N,N,... with 100 <= N <= 1e9, at most 16");
             break;
-        case 'r': bo.repeats = atoi(optarg); break;
-        case 'R': bo.repeats_large = atoi(optarg); break;
-        case 'S': bo.repeats_small = atoi(optarg); break;
-        case 'b': bo.budget = atof(optarg); break;
-        case 'k': bo.skip_slow = atof(optarg); break;
+        case 'r': if (opt_int("--repeats", optarg, 1, BENCH_MAXREP, &bo.repeats)) return 2; break;
+        case 'R': if (opt_int("--repeats-large", optarg, 1, BENCH_MAXREP, &bo.repeats_large)) return 2; break;
+        case 'S': if (opt_int("--repeats-small", optarg, 1, BENCH_MAXREP, &bo.repeats_small)) return 2; break;
+        case 'b': if (num_double("bench: --budget", optarg, 1e-3, 1e6, &bo.budget)) return 2; break;
+        case 'k': if (num_double("bench: --skip-slow", optarg, 0.0, 1e9, &bo.skip_slow)) return 2; break;
         case 'y': snprintf(bo.only, sizeof bo.only, "%s", optarg); break;
-        case 'T': bo.threads_all = atoi(optarg); break;
+        case 'T': if (opt_int("--threads", optarg, 1, 4096, &bo.threads_all)) return 2; break;
         case 'm': sum = optarg; break;
         case 'P':
             if (samp_lookup(optarg, &bo.sm))
