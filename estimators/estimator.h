@@ -41,6 +41,7 @@
 #ifndef ESTIMATOR_H
 #define ESTIMATOR_H
 
+#include "../harness/estbase.h"
 #include "../harness/hx.h"
 #include "../harness/mesh.h"
 #include "../harness/param.h"
@@ -48,13 +49,8 @@
 
 typedef enum { EST_NORMAL, EST_MEAN, EST_GAUSS, EST_TENSOR } est_kind;
 
-typedef struct {
-    double *n;
-    double *H;
-    double *K;
-    double *k1, *k2;
-    double *d1;
-} est_out;
+/* est_out (the outputs, one slot per vertex) lives in harness/estbase.h, shared
+ * with the numerical kernels. */
 
 #define EST_MAXPAR 8      /* declared parameters per estimator */
 #define EST_LABEL_MAX 256 /* a spec's text and labels, with the terminating NUL */
@@ -97,8 +93,24 @@ void est_out_free(est_out *o);
  * and the code returned.                                                         */
 int est_run(const estimator *e, const double *par, const mesh *m, const double *n, int want_normal,
             est_out *o, double *secs);
-/* compute with the defaults (tests and tools that call one estimator directly). */
+/* The one place that calls e->compute: into outputs the caller owns (o's fields of
+ * e's kind allocated, o->n too when it wants e's normal), with par (NULL: the
+ * defaults), n passed only if e declares needs_normal, the GSL errors raised
+ * meanwhile reported on one stderr line, and, when t is not NULL, the time of
+ * compute alone: t->wall seconds of wall clock and t->cpu seconds of the
+ * process's CPU time (all threads; with one thread, the robust measure on a
+ * loaded machine).  est_run and the bench (scripts/bench_main.c) time through it. */
+typedef struct {
+    double wall, cpu;
+} est_timing;
+int est_run_into(const estimator *e, const double *par, const mesh *m, const double *n, est_out *o,
+                 est_timing *t);
+/* est_run_into with the defaults and no timing (tests and tools that call one
+ * estimator directly). */
 int est_compute_default(const estimator *e, const mesh *m, const double *n, est_out *o);
+/* The kind of each registry entry as estimators/list.h states it (same order as
+ * est_registry); the registry test checks it against each descriptor's kind.  */
+extern const est_kind est_registry_listed_kind[];
 /* par[0 .. nparam-1] = the defaults. */
 void est_defaults(const estimator *e, double *par);
 /* The support of e at parameters par (NULL: defaults). */

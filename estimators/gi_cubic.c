@@ -89,11 +89,13 @@ typedef struct {
 
 /* Per-thread scratch: design matrix (cap by 7), right side, coefficients,
  * least-squares residual.                                                  */
-static void *gi_alloc(const void *ctx)
+static size_t gi_size(const void *ctx)
 {
     const gi_ctx *c = ctx;
-    return vloop_doubles(c->cap * (GI_NCOEF + 2) + GI_NCOEF, "gi_cubic scratch");
+    return vloop_doubles_size(c->cap * (GI_NCOEF + 2) + GI_NCOEF);
 }
+
+static const vloop_type gi_scratch = {"gi_cubic scratch", gi_size, NULL, NULL};
 
 static void gi_vertex(const void *ctx, void *scratch, size_t i)
 {
@@ -138,7 +140,7 @@ static int gi_cubic_compute(const mesh *m, const double *n, const double *par, e
         cap = GI_NCOEF;
     gi_ctx c = {m, n, out, cap};
     int status;
-    VLOOP_RUN(status, m, &c, gi_alloc, free, gi_vertex);
+    VLOOP_RUN(status, m, &c, &gi_scratch, gi_vertex);
     return status;
 }
 

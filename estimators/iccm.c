@@ -36,6 +36,7 @@
 #include "../harness/tensor2.h"
 
 #include "../harness/fit.h"
+#include "../harness/vloop.h"
 
 #include <gsl/gsl_errno.h>
 #include <math.h>
@@ -76,54 +77,72 @@ static double iccm_form(const double T[3][3], vec3 x, vec3 y)
     return s;
 }
 
+typedef struct {
+    const mesh *m;
+    const double *n;
+    est_out *out;
+} iccm_ctx;
+
+/* No scratch: the sums live on the stack. */
+static const vloop_type iccm_scratch = {"iccm", NULL, NULL, NULL};
+
+static void iccm_vertex(const void *ctx, void *scratch, size_t i)
+{
+    const iccm_ctx *c = ctx;
+    const mesh *m = c->m;
+    const double *n = c->n;
+    est_out *out = c->out;
+    (void) scratch;
+    double H = (double) NAN, K = (double) NAN, k1 = (double) NAN, k2 = (double) NAN;
+    vec3 d1 = v3((double) NAN, (double) NAN, (double) NAN);
+    const int *r = m->ring + m->ring_off[i];
+    const int *rf = m->ring_face + m->ring_off[i];
+    int deg = mesh_ring_len(m, (size_t) i);
+    vec3 P = v3_load(m->x + 3 * i), uP = v3_load(n + 3 * i);
+    /* Sum the measures of the fan's faces (P, Q_j, Q_{j+1}). */
+    iccm_sums s = {0};
+    int nface = 0;
+    for (int j = 0; j < deg; j++) {
+        if (rf[j] < 0)
+            continue;
+        int qb = r[j], qc = r[(j + 1) % deg];
+        iccm_face(P, v3_load(m->x + 3 * qb), v3_load(m->x + 3 * qc), uP,
+                  v3_load(n + 3 * qb), v3_load(n + 3 * qc), &s);
+        nface++;
+    }
+    /* mu0 > 0 is inherent: the measures are densities with respect to it. */
+    if (nface > 0 && s.mu0 > 0.0) {
+        H = s.mu1 / (2.0 * s.mu0);
+        K = s.mu2 / s.mu0;
+        double disc = H * H - K;
+        double root = disc > 0.0 ? sqrt(disc) : 0.0;
+        k1 = H + root;
+        k2 = H - root;
+        /* Shape operator B = -sym(T)/mu0 on the tangent plane of uP. */
+        fit_frame fr;
+        fit_frame_make(P, v3_unit(uP), &fr);
+        double b00 = -iccm_form(s.T, fr.t1, fr.t1) / s.mu0;
+        double b01 = -iccm_form(s.T, fr.t1, fr.t2) / s.mu0;
+        double b11 = -iccm_form(s.T, fr.t2, fr.t2) / s.mu0;
+        /* d1: the eigenvector of the largest eigenvalue (harness/tensor2.h). */
+        double ev[2], v[2];
+        if (t2_eigen(b00, b01, b11, ev, v) == 0)
+            d1 = t2_dir(fr.t1, fr.t2, v);
+    }
+    out->H[i] = H;
+    out->K[i] = K;
+    out->k1[i] = k1;
+    out->k2[i] = k2;
+    v3_store(out->d1 + 3 * i, d1);
+}
+
 static int iccm_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < (long) m->nv; i++) {
-        double H = (double) NAN, K = (double) NAN, k1 = (double) NAN, k2 = (double) NAN;
-        vec3 d1 = v3((double) NAN, (double) NAN, (double) NAN);
-        const int *r = m->ring + m->ring_off[i];
-        const int *rf = m->ring_face + m->ring_off[i];
-        int deg = mesh_ring_len(m, (size_t) i);
-        vec3 P = v3_load(m->x + 3 * i), uP = v3_load(n + 3 * i);
-        /* Sum the measures of the fan's faces (P, Q_j, Q_{j+1}). */
-        iccm_sums s = {0};
-        int nface = 0;
-        for (int j = 0; j < deg; j++) {
-            if (rf[j] < 0)
-                continue;
-            int qb = r[j], qc = r[(j + 1) % deg];
-            iccm_face(P, v3_load(m->x + 3 * qb), v3_load(m->x + 3 * qc), uP,
-                      v3_load(n + 3 * qb), v3_load(n + 3 * qc), &s);
-            nface++;
-        }
-        /* mu0 > 0 is inherent: the measures are densities with respect to it. */
-        if (nface > 0 && s.mu0 > 0.0) {
-            H = s.mu1 / (2.0 * s.mu0);
-            K = s.mu2 / s.mu0;
-            double disc = H * H - K;
-            double root = disc > 0.0 ? sqrt(disc) : 0.0;
-            k1 = H + root;
-            k2 = H - root;
-            /* Shape operator B = -sym(T)/mu0 on the tangent plane of uP. */
-            fit_frame fr;
-            fit_frame_make(P, v3_unit(uP), &fr);
-            double b00 = -iccm_form(s.T, fr.t1, fr.t1) / s.mu0;
-            double b01 = -iccm_form(s.T, fr.t1, fr.t2) / s.mu0;
-            double b11 = -iccm_form(s.T, fr.t2, fr.t2) / s.mu0;
-            /* d1: the eigenvector of the largest eigenvalue (harness/tensor2.h). */
-            double ev[2], v[2];
-            if (t2_eigen(b00, b01, b11, ev, v) == 0)
-                d1 = t2_dir(fr.t1, fr.t2, v);
-        }
-        out->H[i] = H;
-        out->K[i] = K;
-        out->k1[i] = k1;
-        out->k2[i] = k2;
-        v3_store(out->d1 + 3 * i, d1);
-    }
-    return HX_OK;
+    iccm_ctx c = {m, n, out};
+    int status;
+    VLOOP_RUN(status, m, &c, &iccm_scratch, iccm_vertex);
+    return status;
 }
 
 const estimator est_iccm = {

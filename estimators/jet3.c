@@ -11,7 +11,9 @@
  * Degree-n jets give order-k coefficients with error O(h^(n-k+1)) (Cazals and Pouget,
  * Sec. 3), so curvature errors are O(h^2) here, without exact normals.  Sign: docs/conventions.md
  * for the +n side.  NaN with fewer points than unknowns or a rank-deficient system;
- * boundary vertices get the fit of their partial two-ring.
+ * boundary vertices get the fit of their partial two-ring.  The same as
+ * jet(degree=3) (estimators/jet.c); also a normal source (gives_normal: the fitted
+ * graph's normal, error O(h^3)).
  * Cazals and Pouget, "Estimating differential quantities using polynomial fitting of
  * osculating jets", SGP 2003, Secs. 3-4.                                            */
 #include "estimator.h"
@@ -22,7 +24,7 @@ static int jet3_compute(const mesh *m, const double *n, const double *par, est_o
 {
     (void) par;
     (void) n;
-    return fit_estimate(m, out, 3, 1, FIT_HOOD_RING2_CENTRE);
+    return fit_estimate(m, out, 3, 1, FIT_HOOD_RINGS_CENTRE, 2);
 }
 
 const estimator est_jet3 = {
@@ -31,5 +33,6 @@ const estimator est_jet3 = {
     .compute = jet3_compute,
     .rings = 2,
     .needs_normal = 0,
+    .gives_normal = 1,
     .description = "degree-3 osculating jet over the two-ring, area-normal frame (Cazals and Pouget 2003)",
 };

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define EST(id, kind) extern const estimator est_##id;
 #include "list.h"
@@ -15,6 +16,12 @@ const estimator *const est_registry[] = {
 #include "list.h"
 #undef EST
     NULL};
+
+const est_kind est_registry_listed_kind[] = {
+#define EST(id, kind) kind,
+#include "list.h"
+#undef EST
+};
 
 static const char *const kind_names[] = {"normal", "mean", "gauss", "tensor"};
 
@@ -64,23 +71,47 @@ int est_run(const estimator *e, const double *par, const mesh *m, const double *
         HX_ERROR(HX_EINVAL, "%s yields no normal, so it cannot be a normal source", e->name);
     if (est_out_alloc_n(e->kind, want_normal, m->nv, o))
         return HX_ENOMEM;
-    long g0 = hx_gsl_errors();
-    double t0 = hx_now();
-    int rc = e->compute(m, e->needs_normal ? n : NULL, par, o);
-    *secs = hx_now() - t0;
-    if (hx_gsl_errors() > g0)
-        fprintf(stderr, "harness: %s: %ld GSL errors, first: %s\n", e->name, hx_gsl_errors() - g0,
-                hx_gsl_first());
+    est_timing t;
+    int rc = est_run_into(e, par, m, n, o, &t);
+    *secs = t.wall;
     if (rc)
         est_out_free(o);
     return rc;
 }
 
+/* CPU seconds of the process (all its threads). */
+static double cpu_now(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) != 0)
+        return (double) clock() / CLOCKS_PER_SEC;
+    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
+}
+
+int est_run_into(const estimator *e, const double *par, const mesh *m, const double *n, est_out *o,
+                 est_timing *t)
+{
+    double def[EST_MAXPAR];
+    if (!par) {
+        est_defaults(e, def);
+        par = def;
+    }
+    long g0 = hx_gsl_errors();
+    double w0 = hx_now(), c0 = t ? cpu_now() : 0.0;
+    int rc = e->compute(m, e->needs_normal ? n : NULL, par, o);
+    if (t) {
+        t->cpu = cpu_now() - c0;
+        t->wall = hx_now() - w0;
+    }
+    if (hx_gsl_errors() > g0)
+        fprintf(stderr, "harness: %s: %ld GSL errors, first: %s\n", e->name, hx_gsl_errors() - g0,
+                hx_gsl_first());
+    return rc;
+}
+
 int est_compute_default(const estimator *e, const mesh *m, const double *n, est_out *o)
 {
-    double par[EST_MAXPAR];
-    est_defaults(e, par);
-    return e->compute(m, n, par, o);
+    return est_run_into(e, NULL, m, n, o, NULL);
 }
 
 int est_out_alloc(est_kind k, size_t nv, est_out *o) { return est_out_alloc_n(k, 0, nv, o); }
@@ -116,6 +147,30 @@ const estimator *est_find(const char *name)
     return NULL;
 }
 
+/* Edit distance (Levenshtein: insertions, deletions, substitutions, each 1) of a
+ * and b, for the "did you mean" hint; names longer than 63 characters get a
+ * large distance.                                                               */
+static int edit_distance(const char *a, const char *b)
+{
+    enum { L = 64 };
+    size_t na = strlen(a), nb = strlen(b);
+    if (na >= L || nb >= L)
+        return 1 << 20;
+    int row[L], prev[L];
+    for (size_t j = 0; j <= nb; j++)
+        prev[j] = (int) j;
+    for (size_t i = 1; i <= na; i++) {
+        row[0] = (int) i;
+        for (size_t j = 1; j <= nb; j++) {
+            int sub = prev[j - 1] + (a[i - 1] != b[j - 1]);
+            int del = prev[j] + 1, ins = row[j - 1] + 1;
+            row[j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+        }
+        memcpy(prev, row, (nb + 1) * sizeof *row);
+    }
+    return prev[nb];
+}
+
 int est_lookup(const char *name, int kind, const estimator **out)
 {
     const estimator *e = est_find(name);
@@ -133,6 +188,22 @@ int est_lookup(const char *name, int kind, const estimator **out)
     if (e)
         HX_ERROR(HX_EINVAL, "estimator '%s' is a %s estimator, not a %s one; valid: %s", name,
                  kind_names[e->kind], kind_names[kind], list);
+    /* The closest valid name, when it is close: at most 2 edits, or a third of the
+     * name's length for long names (so "tangnet" -> tangent, "xyz" -> nothing).    */
+    const char *best = NULL;
+    int bd = 1 << 20, len = (int) strlen(name);
+    for (const estimator *const *p = est_registry; *p; p++) {
+        if (kind >= 0 && (int) (*p)->kind != kind)
+            continue;
+        int d = edit_distance(name, (*p)->name);
+        if (d < bd) {
+            bd = d;
+            best = (*p)->name;
+        }
+    }
+    if (best && bd <= (len / 3 > 2 ? len / 3 : 2) && bd < len)
+        HX_ERROR(HX_EINVAL, "unknown %sestimator '%s' (did you mean %s?); valid: %s", kind >= 0 ? "normal " : "",
+                 name, best, list);
     HX_ERROR(HX_EINVAL, "unknown %sestimator '%s'; valid: %s", kind >= 0 ? "normal " : "", name,
              list);
 }

@@ -26,13 +26,14 @@
  * the faces they have.
  * Cost: nothing is allocated (the per-face array of the first version cost a page
  * fault per 4 KB); each face tensor is computed at its corners as they are visited,
- * with a small per-thread cache on the stack that saves the recomputation for the
+ * with a small per-thread cache (the vertex loop's scratch, harness/vloop.h) that saves the recomputation for the
  * neighbour visited next (a third of the faces on grids; a hit gives the same bits),
  * so the results do not depend on the thread count.                              */
 #include "estimator.h"
 
 #include "../harness/lsq.h"
 #include "../harness/tensor2.h"
+#include "../harness/vloop.h"
 
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_matrix.h>
@@ -163,67 +164,94 @@ static void rz_face(const mesh *m, const double *n, size_t t, rz_face_t *F)
  * visited one after the other); a hit gives the same bits as recomputing.        */
 #define RZ_CACHE 64
 
+typedef struct {
+    const mesh *m;
+    const double *n;
+    est_out *out;
+} rz_ctx;
+
+/* Per-thread scratch: the face cache, every slot empty. */
+static size_t rz_size(const void *ctx)
+{
+    (void) ctx;
+    return RZ_CACHE * sizeof(rz_face_t);
+}
+
+static int rz_init(const void *ctx, void *s)
+{
+    (void) ctx;
+    rz_face_t *cache = s;
+    for (int k = 0; k < RZ_CACHE; k++)
+        cache[k].face = -1;
+    return 0;
+}
+
+static const vloop_type rz_scratch = {"rusinkiewicz face cache", rz_size, rz_init, NULL};
+
+/* Per vertex, the weighted sum of the tensors of its faces in its own frame.  No
+ * per-face array: a face costs less to redo than its record costs to store. */
+static void rz_vertex(const void *ctx, void *scratch, size_t i)
+{
+    const rz_ctx *cx = ctx;
+    const mesh *m = cx->m;
+    const double *n = cx->n;
+    est_out *out = cx->out;
+    rz_face_t *cache = scratch;
+    int deg = mesh_ring_len(m, i);
+    if (deg == 0 || !cache) {
+        t2_nan(out, i);
+        return;
+    }
+    vec3 nv = v3_load(n + 3 * i), up, vp;
+    t2_frame(nv, &up, &vp);
+    const int *rf = m->ring_face + m->ring_off[i];
+    double s00 = 0.0, s01 = 0.0, s11 = 0.0, wsum = 0.0;
+    for (int j = 0; j < deg; j++) {
+        if (rf[j] < 0)
+            continue; /* past the last face of an open fan */
+        const int *ft = m->f + 3 * rf[j];
+        int c = ft[0] == (int) i ? 0 : ft[1] == (int) i ? 1 : 2;
+        rz_face_t *F = cache + (rf[j] & (RZ_CACHE - 1));
+        if (F->face != rf[j])
+            rz_face(m, n, (size_t) rf[j], F);
+        double wt = F->wt[c];
+        if (!(wt > 0.0))
+            continue; /* degenerate face: no weight */
+        /* Rotate the face frame onto the vertex's tangent plane: the rotation
+         * about nf x nv taking nf to nv maps x (orthogonal to nf) to
+         *   x' = x - (<x, nv> / (1 + <nf, nv>)) (nf + nv)
+         * (Rodrigues' formula c x + k x x + (<k,x> / (1 + c)) k, k = nf x nv,
+         * c = <nf, nv>, rewritten), and only the projections of u' and w' on
+         * the vertex frame are needed:  S_v = [p q]^T S_f [p q].             */
+        vec3 u = F->u, w = F->w, sn = v3_add(F->nf, nv);
+        double ic = 1.0 / (1.0 + v3_dot(F->nf, nv));
+        double un = v3_dot(u, nv) * ic, wn = v3_dot(w, nv) * ic;
+        double ups = v3_dot(up, sn), vps = v3_dot(vp, sn);
+        double p0 = v3_dot(up, u) - un * ups, p1 = v3_dot(up, w) - wn * ups;
+        double q0 = v3_dot(vp, u) - un * vps, q1 = v3_dot(vp, w) - wn * vps;
+        double a = F->a, b = F->b, cc = F->c;
+        s00 += wt * (a * p0 * p0 + 2.0 * b * p0 * p1 + cc * p1 * p1);
+        s01 += wt * (a * p0 * q0 + b * (p0 * q1 + p1 * q0) + cc * p1 * q1);
+        s11 += wt * (a * q0 * q0 + 2.0 * b * q0 * q1 + cc * q1 * q1);
+        wsum += wt;
+    }
+    /* Principal curvatures and direction of the averaged tensor (closed form,
+     * harness/tensor2.h).                                                  */
+    double l[2], v[2];
+    if (!(wsum > 0.0) || t2_eigen(s00 / wsum, s01 / wsum, s11 / wsum, l, v) != 0) {
+        t2_nan(out, i);
+        return;
+    }
+    t2_store(out, i, l[0], l[1], t2_dir(up, vp, v));
+}
+
 static int rusinkiewicz_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
-    /* Per vertex, the weighted sum of the tensors of its faces in its own frame.  No
-     * per-face array: a face costs less to redo than its record costs to store. */
-#pragma omp parallel
-    {
-        rz_face_t cache[RZ_CACHE];
-        for (int k = 0; k < RZ_CACHE; k++)
-            cache[k].face = -1;
-#pragma omp for schedule(static)
-        for (long i = 0; i < (long) m->nv; i++) {
-            int deg = mesh_ring_len(m, (size_t) i);
-            if (deg == 0) {
-                t2_nan(out, (size_t) i);
-                continue;
-            }
-            vec3 nv = v3_load(n + 3 * i), up, vp;
-            t2_frame(nv, &up, &vp);
-            const int *rf = m->ring_face + m->ring_off[i];
-            double s00 = 0.0, s01 = 0.0, s11 = 0.0, wsum = 0.0;
-            for (int j = 0; j < deg; j++) {
-                if (rf[j] < 0)
-                    continue; /* past the last face of an open fan */
-                const int *ft = m->f + 3 * rf[j];
-                int c = ft[0] == (int) i ? 0 : ft[1] == (int) i ? 1 : 2;
-                rz_face_t *F = cache + (rf[j] & (RZ_CACHE - 1));
-                if (F->face != rf[j])
-                    rz_face(m, n, (size_t) rf[j], F);
-                double wt = F->wt[c];
-                if (!(wt > 0.0))
-                    continue; /* degenerate face: no weight */
-                /* Rotate the face frame onto the vertex's tangent plane: the rotation
-                 * about nf x nv taking nf to nv maps x (orthogonal to nf) to
-                 *   x' = x - (<x, nv> / (1 + <nf, nv>)) (nf + nv)
-                 * (Rodrigues' formula c x + k x x + (<k,x> / (1 + c)) k, k = nf x nv,
-                 * c = <nf, nv>, rewritten), and only the projections of u' and w' on
-                 * the vertex frame are needed:  S_v = [p q]^T S_f [p q].             */
-                vec3 u = F->u, w = F->w, sn = v3_add(F->nf, nv);
-                double ic = 1.0 / (1.0 + v3_dot(F->nf, nv));
-                double un = v3_dot(u, nv) * ic, wn = v3_dot(w, nv) * ic;
-                double ups = v3_dot(up, sn), vps = v3_dot(vp, sn);
-                double p0 = v3_dot(up, u) - un * ups, p1 = v3_dot(up, w) - wn * ups;
-                double q0 = v3_dot(vp, u) - un * vps, q1 = v3_dot(vp, w) - wn * vps;
-                double a = F->a, b = F->b, cc = F->c;
-                s00 += wt * (a * p0 * p0 + 2.0 * b * p0 * p1 + cc * p1 * p1);
-                s01 += wt * (a * p0 * q0 + b * (p0 * q1 + p1 * q0) + cc * p1 * q1);
-                s11 += wt * (a * q0 * q0 + 2.0 * b * q0 * q1 + cc * q1 * q1);
-                wsum += wt;
-            }
-            /* Principal curvatures and direction of the averaged tensor (closed form,
-             * harness/tensor2.h).                                                  */
-            double l[2], v[2];
-            if (!(wsum > 0.0) || t2_eigen(s00 / wsum, s01 / wsum, s11 / wsum, l, v) != 0) {
-                t2_nan(out, (size_t) i);
-                continue;
-            }
-            t2_store(out, (size_t) i, l[0], l[1], t2_dir(up, vp, v));
-        }
-    }
-    return HX_OK;
+    rz_ctx c = {m, n, out};
+    int status;
+    VLOOP_RUN(status, m, &c, &rz_scratch, rz_vertex);
+    return status;
 }
 
 const estimator est_rusinkiewicz = {

@@ -29,11 +29,13 @@ typedef struct {
 } taubin_ctx;
 
 /* Per-thread scratch: k, (a slot for angles, unused), tangents (3 cap), weights. */
-static void *taubin_alloc(const void *ctx)
+static size_t taubin_size(const void *ctx)
 {
     const taubin_ctx *c = ctx;
-    return vloop_doubles(6 * (size_t) c->m->max_valence, "taubin scratch");
+    return vloop_doubles_size(6 * (size_t) c->m->max_valence);
 }
+
+static const vloop_type taubin_scratch = {"taubin scratch", taubin_size, NULL, NULL};
 
 static void taubin_vertex(const void *ctx, void *scratch, size_t i)
 {
@@ -76,7 +78,7 @@ static int taubin_compute(const mesh *m, const double *n, const double *par, est
     (void) par;
     taubin_ctx c = {m, n, out};
     int status;
-    VLOOP_RUN(status, m, &c, taubin_alloc, free, taubin_vertex);
+    VLOOP_RUN(status, m, &c, &taubin_scratch, taubin_vertex);
     return status;
 }
 

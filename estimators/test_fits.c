@@ -1,5 +1,6 @@
-/* test_fits.c: the fitting estimators (quadric, jet2, jet3), the corrected measures
- * (iccm) and the shared kernel harness/fit.c.
+/* test_fits.c: the fitting estimators (quadric, jet, jet2, jet3), the corrected
+ * measures (iccm), the shared kernel harness/fit.c and the neighbourhoods of
+ * harness/nbhd.c (against brute-force graph distances).
  *
  * Exactness set-up for the fits.  A height fit in the frame (t1, t2, n) at a vertex P is
  * exact when the surface, written as a height over that frame, is a polynomial of the
@@ -16,6 +17,7 @@
 #include "../harness/fit.h"
 #include "../harness/hxtest.h"
 #include "../harness/metrics.h"
+#include "../harness/nbhd.h"
 #include "../harness/samp.h"
 #include "../harness/shape.h"
 #include "../harness/test_util.h"
@@ -29,21 +31,29 @@
 /* ---- test surfaces ------------------------------------------------------------ */
 
 /* z = q(x, y) + c x^3 + ... + par[0] x + par[1] y; par[2] selects the polynomial. */
-static const double poly_coef[2][FIT_NTERMS] = {
+static const double poly_coef[3][FIT_NTERMS] = {
     {0, 0, 0, 0.3, -0.7, 0.45, 0, 0, 0, 0},               /* the quadric of the brief */
     {0, 0, 0, 0.3, -0.7, 0.45, 0.23, -0.41, 0.17, 0.36}, /* plus a general cubic part */
+    {0, 0, 0, 0.3, -0.7, 0.45, 0.23, -0.41, 0.17, 0.36,  /* plus a general quartic part */
+     0.11, -0.19, 0.27, 0.08, -0.14},
 };
 
+/* z = sum c_ij x^i y^j (graded order, fit_term) + d x + e y, with its derivatives. */
 static void poly_eval(const double *par, double x, double y, surf_point *p)
 {
     const double *c = poly_coef[(int) par[2]];
-    double f = c[3] * x * x + c[4] * x * y + c[5] * y * y + c[6] * x * x * x +
-               c[7] * x * x * y + c[8] * x * y * y + c[9] * y * y * y + par[0] * x + par[1] * y;
-    double fx = 2 * c[3] * x + c[4] * y + 3 * c[6] * x * x + 2 * c[7] * x * y + c[8] * y * y + par[0];
-    double fy = c[4] * x + 2 * c[5] * y + c[7] * x * x + 2 * c[8] * x * y + 3 * c[9] * y * y + par[1];
-    double fxx = 2 * c[3] + 6 * c[6] * x + 2 * c[7] * y;
-    double fxy = c[4] + 2 * c[7] * x + 2 * c[8] * y;
-    double fyy = 2 * c[5] + 2 * c[8] * x + 6 * c[9] * y;
+    double f = par[0] * x + par[1] * y, fx = par[0], fy = par[1], fxx = 0, fxy = 0, fyy = 0;
+    for (int d = 2; d <= 4; d++)
+        for (int j = 0; j <= d; j++) {
+            int i = d - j;
+            double a = c[fit_term(i, j)];
+            f += a * pow(x, i) * pow(y, j);
+            fx += i ? a * i * pow(x, i - 1) * pow(y, j) : 0.0;
+            fy += j ? a * j * pow(x, i) * pow(y, j - 1) : 0.0;
+            fxx += i > 1 ? a * i * (i - 1) * pow(x, i - 2) * pow(y, j) : 0.0;
+            fxy += i && j ? a * i * j * pow(x, i - 1) * pow(y, j - 1) : 0.0;
+            fyy += j > 1 ? a * j * (j - 1) * pow(x, i) * pow(y, j - 2) : 0.0;
+        }
     shape_graph(x, y, f, fx, fy, fxx, fxy, fyy, p);
 }
 
@@ -95,6 +105,8 @@ static void out_alloc(size_t nv, est_out *o)
 
 static void out_free(est_out *o)
 {
+    free(o->n);
+    o->n = NULL;
     free(o->H);
     free(o->K);
     free(o->k1);
@@ -160,13 +172,20 @@ static mesh *exact_mesh(int sel, int diag, unsigned long seed, int want_valence,
     return m;
 }
 
-/* Run estimator name on m (normals n or NULL) into o (allocated here). */
+/* Run the estimator spec name ("jet3", "jet(degree=4)") on m (normals n or NULL)
+ * into o (allocated here; o->n too when the estimator yields a normal).         */
 static void run_est(const char *name, const mesh *m, const double *n, est_out *o)
 {
-    const estimator *e = est_find(name);
-    HX_ASSERT(e != NULL && e->kind == EST_TENSOR);
+    est_spec sp;
+    HX_ASSERT(est_spec_parse(name, "exact", &sp) == HX_OK);
+    const estimator *e = sp.e;
+    HX_ASSERT(e->kind == EST_TENSOR);
     out_alloc(m->nv, o);
-    HX_ASSERT(est_compute_default(e, m, e->needs_normal ? n : NULL, o) == HX_OK);
+    if (e->gives_normal) {
+        o->n = malloc(3 * m->nv * sizeof(double));
+        HX_ASSERT(o->n != NULL);
+    }
+    HX_ASSERT(est_run_into(e, sp.par, m, n, o, NULL) == HX_OK);
 }
 
 /* Estimate of `name` at the exactness vertex against the graph's truth there. */
@@ -196,7 +215,12 @@ static double exact_check(const char *name, int sel, int diag, unsigned long see
         CHECK_CLOSE(o.k1[v], t.k1, tol);
         CHECK_CLOSE(o.k2[v], t.k2, tol);
         CHECK_LE(met_dir_angle(o.d1 + 3 * v, t.d1), tol);
+        /* The fitted normal is the graph's normal. */
+        if (o.n)
+            CHECK_LE(v3_norm(v3_sub(v3_load(o.n + 3 * v), v3_load(t.n))), tol);  /* chord ~ angle */
     }
+    if (o.n)
+        err = fmax(err, v3_norm(v3_sub(v3_load(o.n + 3 * v), v3_load(t.n))));
     out_free(&o);
     mesh_free(m);
     return err;
@@ -320,6 +344,19 @@ static void test_fits_exact(void)
          * are not vacuous.                                                        */
         CHECK(exact_check("quadric", 1, SAMP_DIAG_MAIN, seed, 6, 0.0) > 1e-4);
         CHECK(exact_check("jet2", 1, SAMP_DIAG_MAIN, seed, 0, 0.0) > 1e-4);
+        /* The general jet: degree d exact on degree-d polynomials to 1e-9, on the
+         * k-ring (quadric(rings=k) likewise); jet(degree=4) needs the two-ring.   */
+        exact_check("jet(degree=4)", 2, SAMP_DIAG_MAIN, seed, 0, 1e-9);
+        exact_check("jet(degree=4)", 2, SAMP_DIAG_ALTERNATE, seed, 0, 1e-9);
+        exact_check("jet(degree=4,rings=3)", 2, SAMP_DIAG_MAIN, seed, 0, 1e-9);
+        exact_check("jet", 1, SAMP_DIAG_MAIN, seed, 0, 1e-9);
+        exact_check("jet(degree=3,rings=3)", 1, SAMP_DIAG_ALTERNATE, seed, 0, 1e-9);
+        exact_check("jet(degree=2,rings=1)", 0, SAMP_DIAG_MAIN, seed, 0, 1e-9);
+        exact_check("jet(degree=2,rings=4)", 0, SAMP_DIAG_MAIN, seed, 0, 1e-9);
+        exact_check("quadric(rings=2)", 0, SAMP_DIAG_ALTERNATE, seed, 0, 1e-9);
+        exact_check("quadric(rings=3)", 0, SAMP_DIAG_MAIN, seed, 0, 1e-9);
+        CHECK(exact_check("jet3", 2, SAMP_DIAG_MAIN, seed, 0, 0.0) > 1e-4);
+        CHECK(exact_check("jet(degree=3,rings=3)", 2, SAMP_DIAG_MAIN, seed, 0, 0.0) > 1e-4);
     }
 }
 
@@ -483,14 +520,47 @@ static double expgraph_rms(const char *name, double h)
     return sqrt(sq / (double) cnt);
 }
 
-/* Cazals and Pouget: a degree-d jet converges at order d - 1 without exact normals. */
+/* RMS angle (radians) between the fitted normal of spec name and the exact normal
+ * on the perturbed expgraph at side h, interior vertices.                        */
+static double expgraph_normal_rms(const char *name, double h)
+{
+    const surface *s = surf_find("expgraph");
+    double par[SURF_MAXPAR];
+    HX_ASSERT(surf_params(s, NULL, par) == HX_OK);
+    samp_info info;
+    mesh *m = sample(s, par, h, 0.3, 1, SAMP_DIAG_MAIN, &info);
+    est_out o;
+    run_est(name, m, NULL, &o);
+    HX_ASSERT(o.n != NULL);
+    double sq = 0.0;
+    size_t cnt = 0;
+    for (size_t i = 0; i < m->nv; i++) {
+        if (m->vflag[i] != 0 || !isfinite(o.n[3 * i]))
+            continue;
+        surf_point t;
+        s->eval(par, m->uv[2 * i], m->uv[2 * i + 1], &t);
+        double a = met_vec_angle(o.n + 3 * i, t.n);
+        sq += a * a;
+        cnt++;
+    }
+    CHECK(cnt >= mesh_interior_count(m) - mesh_interior_count(m) / 100);
+    out_free(&o);
+    mesh_free(m);
+    return sqrt(sq / (double) cnt);
+}
+
+/* Cazals and Pouget: a degree-d jet converges at order d - 1 without exact normals,
+ * and its normal (first-order coefficients) at order d.  Measured when written
+ * (h = 0.1, 0.05, 0.025, seed 1): H orders jet2 1.05, jet3 1.93, jet(degree=4)
+ * 3.00; RMS normal-angle orders jet2 1.92, jet3 2.91, jet(degree=4) 4.10.          */
 static void test_fits_order(void)
 {
     const double h[3] = {0.1, 0.05, 0.025};
-    double e3[3], e2[3];
+    double e3[3], e2[3], e4[3];
     for (int k = 0; k < 3; k++) {
         e3[k] = expgraph_rms("jet3", h[k]);
         e2[k] = expgraph_rms("jet2", h[k]);
+        e4[k] = expgraph_rms("jet(degree=4)", h[k]);
     }
     size_t np;
     double o3 = met_order(h, e3, 3, &np);
@@ -498,10 +568,138 @@ static void test_fits_order(void)
     CHECK(o3 >= 1.6);
     double o2 = met_order(h, e2, 3, &np);
     CHECK(o2 >= 0.8);
+    double o4 = met_order(h, e4, 3, &np);
+    CHECK(o4 >= 2.6);
+    /* Fitted normals: order d (d = 2, 3, 4), with a margin of 0.3 (measured RMS
+     * angle orders 1.92, 2.91, 4.10).                                           */
+    static const char *const jets[3] = {"jet2", "jet3", "jet(degree=4)"};
+    for (int d = 2; d <= 4; d++) {
+        double en[3];
+        for (int k = 0; k < 3; k++)
+            en[k] = expgraph_normal_rms(jets[d - 2], h[k]);
+        double on = met_order(h, en, 3, &np);
+        CHECK(np == 3);
+        CHECK(on >= d - 0.3);
+    }
+}
+
+/* Single-source shortest edge-path distances from v by Bellman-Ford relaxation
+ * (unit lengths when hops, else |Q_a - Q_b|): the brute force the neighbourhoods
+ * are checked against.  dist has nv entries (INFINITY: unreached).               */
+static void brute_dist(const mesh *m, size_t v, int hops, double *dist)
+{
+    for (size_t i = 0; i < m->nv; i++)
+        dist[i] = INFINITY;
+    dist[v] = 0.0;
+    for (int changed = 1; changed;) {
+        changed = 0;
+        for (size_t a = 0; a < m->nv; a++) {
+            if (!isfinite(dist[a]))
+                continue;
+            for (int k = m->ring_off[a]; k < m->ring_off[a + 1]; k++) {
+                int q = m->ring[k];
+                double l = hops ? 1.0 : v3_norm(v3_sub(v3_load(m->x + 3 * q), v3_load(m->x + 3 * a)));
+                if (dist[a] + l < dist[q]) {
+                    dist[q] = dist[a] + l;
+                    changed = 1;
+                }
+            }
+        }
+    }
+}
+
+/* nbhd_rings, nbhd_ball and nbhd_geodesic against brute force on a perturbed mesh
+ * with boundary: the same sets, no duplicates, never the centre, geodesic order by
+ * increasing distance; the two-ring in fit_ring2's order; growth beyond the
+ * initial capacity (6 rings) keeps the results right.                            */
+static void test_fits_nbhd(void)
+{
+    double par[3] = {0, 0, 1};
+    samp_info info;
+    mesh *m = sample(&poly_surf, par, 0.2, 0.3, 7, SAMP_DIAG_ALTERNATE, &info);
+    nbhd b;
+    HX_ASSERT(nbhd_init(&b, m) == HX_OK);
+    int cap0 = b.cap;
+    double *hop = malloc(m->nv * sizeof *hop), *geo = malloc(m->nv * sizeof *geo);
+    HX_ASSERT(hop && geo);
+    size_t bad_ring = 0, bad_ball = 0, bad_geo = 0, bad_order = 0, bad_two = 0, checked = 0;
+    fit_work *w = fit_work_alloc(m);
+    for (size_t v = 0; v < m->nv; v += 7, checked++) {
+        brute_dist(m, v, 1, hop);
+        brute_dist(m, v, 0, geo);
+        double e = nbhd_mean_edge(m, v);
+        for (int k = 1; k <= 6; k++) {
+            int n = nbhd_rings(&b, v, k);
+            size_t want = 0;
+            for (size_t i = 0; i < m->nv; i++)
+                want += i != v && hop[i] <= k;
+            int ok = n >= 0 && (size_t) n == want;
+            for (int a = 0; ok && a < n; a++)
+                ok = b.idx[a] != (int) v && hop[b.idx[a]] <= k && (a == 0 || hop[b.idx[a]] >= hop[b.idx[a - 1]]);
+            bad_ring += !ok;
+        }
+        /* fit_ring2 and nbhd_rings(2): the same list in the same order. */
+        int n2 = fit_ring2(w, v), m2 = nbhd_rings(&b, v, 2);
+        bad_two += n2 != m2 || memcmp(w->idx, b.idx, (size_t) (n2 > 0 ? n2 : 0) * sizeof *b.idx) != 0;
+        for (double r = 1.0; r <= 4.0; r += 1.5) {
+            /* Geodesic ball: exactly the vertices at edge-path distance <= r e. */
+            int n = nbhd_geodesic(&b, v, r);
+            size_t want = 0;
+            for (size_t i = 0; i < m->nv; i++)
+                want += i != v && geo[i] <= r * e;
+            int ok = n >= 0 && (size_t) n == want;
+            for (int a = 0; ok && a < n; a++) {
+                ok = b.idx[a] != (int) v && geo[b.idx[a]] <= r * e * (1 + 1e-12);
+                bad_order += a > 0 && geo[b.idx[a]] < geo[b.idx[a - 1]] * (1 - 1e-12);
+            }
+            bad_geo += !ok;
+            /* Euclidean ball: exactly the vertices within r e connected to v
+             * through vertices within r e (brute force: relaxation restricted to
+             * the ball, in hop), no duplicates.                                 */
+            n = nbhd_ball(&b, v, r);
+            vec3 P = v3_load(m->x + 3 * v);
+            for (size_t i = 0; i < m->nv; i++)
+                hop[i] = i == v ? 0.0 : INFINITY;
+            for (int changed = 1; changed;) {
+                changed = 0;
+                for (size_t a = 0; a < m->nv; a++)
+                    for (int k = m->ring_off[a]; isfinite(hop[a]) && k < m->ring_off[a + 1]; k++) {
+                        int q = m->ring[k];
+                        if (!isfinite(hop[q]) && v3_norm(v3_sub(v3_load(m->x + 3 * q), P)) <= r * e) {
+                            hop[q] = 1.0;
+                            changed = 1;
+                        }
+                    }
+            }
+            size_t inside = 0;
+            for (size_t i = 0; i < m->nv; i++)
+                inside += i != v && isfinite(hop[i]);
+            ok = n >= 0 && (size_t) n == inside;
+            for (int a = 0; ok && a < n; a++) {
+                ok = b.idx[a] != (int) v && isfinite(hop[b.idx[a]]);
+                for (int c = 0; ok && c < a; c++)
+                    ok = b.idx[c] != b.idx[a];
+            }
+            bad_ball += !ok;
+        }
+    }
+    CHECK(checked > 50);
+    CHECK(bad_ring == 0);
+    CHECK(bad_two == 0);
+    CHECK(bad_geo == 0);
+    CHECK(bad_order == 0);
+    CHECK(bad_ball == 0);
+    CHECK(b.cap > cap0 && b.grew > 0);  /* 6 rings outgrew the two-ring capacity */
+    fit_work_free(w);
+    free(hop);
+    free(geo);
+    nbhd_free(&b);
+    mesh_free(m);
 }
 
 void test_fits(void)
 {
+    test_fits_nbhd();
     test_fits_rings();
     test_fits_poly();
     test_fits_exact();

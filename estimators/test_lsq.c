@@ -3,7 +3,7 @@
  *   lsq_solve (scaled normal equations + Cholesky, pivoted-QR fallback), lsq_chol and
  *   lsq_solve_gsl_chol (GSL's Cholesky on views) against GSL's pivoted QR
  *   (lsq_solve_qrpt) on random well-conditioned, ill-conditioned and rank-deficient
- *   systems of the fits' sizes;
+ *   systems of the fits' sizes (19 x 15: the degree-4 jet on a valence-6 two-ring);
  *   t2_eigen (closed form) against gsl_eigen_symmv, which it replaced;
  *   the fit's closed-form principal direction (fit_graph_shape) against shape_graph;
  *   the one-atan2 angle sum of cotan_vertex_angles against the sum of v3_angle.
@@ -103,7 +103,7 @@ static double tl_reldiff(const double *x, const double *y, const double *sc, siz
 /* Every solver against GSL's pivoted QR on the same systems. */
 static void test_lsq_random(void)
 {
-    static const size_t sizes[][2] = {{6, 3}, {6, 5}, {12, 6}, {18, 7}, {19, 10}, {30, 10}, {40, 16}};
+    static const size_t sizes[][2] = {{6, 3}, {6, 5}, {12, 6}, {18, 7}, {19, 10}, {30, 10}, {19, 15}, {40, 15}, {40, 16}};
     static const double conds[] = {1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e7, 1e10, 1e14, INFINITY};
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(rng, 42);
@@ -153,7 +153,7 @@ static void test_lsq_random(void)
                 }
             }
     }
-    CHECK(nsys == 7 * 10 * 20);
+    CHECK(nsys == (int) (sizeof sizes / sizeof sizes[0]) * 10 * 20);
     CHECK(refused_well == 0);
     CHECK(accepted_ill == 0);
     CHECK(fallback_diff == 0);

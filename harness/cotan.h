@@ -22,7 +22,7 @@
 #ifndef COTAN_H
 #define COTAN_H
 
-#include "../estimators/estimator.h"
+#include "estbase.h"
 #include "mesh.h"
 #include "vec3.h"
 

@@ -93,11 +93,13 @@ typedef struct {
 } fan_tangent_ctx;
 
 /* Per-thread scratch: k, angles, w, w~ (+1 each: cap may be 0). */
-static void *fan_tangent_alloc(const void *ctx)
+static size_t fan_tangent_size(const void *ctx)
 {
     const fan_tangent_ctx *c = ctx;
-    return vloop_doubles(4 * ((size_t) c->m->max_valence + 1), "tangent weight scratch");
+    return vloop_doubles_size(4 * ((size_t) c->m->max_valence + 1));
 }
+
+static const vloop_type fan_tangent_scratch = {"tangent weight scratch", fan_tangent_size, NULL, NULL};
 
 static void fan_tangent_vertex(const void *ctx, void *scratch, size_t i)
 {
@@ -129,6 +131,6 @@ int fan_tangent_compute(const mesh *m, const double *n, est_out *out, int use_be
 {
     fan_tangent_ctx c = {m, n, what == FAN_GAUSS ? out->K : out->H, use_beta, what};
     int status;
-    VLOOP_RUN(status, m, &c, fan_tangent_alloc, free, fan_tangent_vertex);
+    VLOOP_RUN(status, m, &c, &fan_tangent_scratch, fan_tangent_vertex);
     return status;
 }

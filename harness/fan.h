@@ -82,7 +82,7 @@
 #ifndef FAN_H
 #define FAN_H
 
-#include "../estimators/estimator.h"
+#include "estbase.h"
 #include "mesh.h"
 #include "vec3.h"
 

@@ -16,31 +16,39 @@
 #include <float.h>
 #include <gsl/gsl_errno.h>
 #include "lsq.h"
+#include "nbhd.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+int fit_work_init(fit_work *w, const mesh *m)
+{
+    memset(w, 0, sizeof *w);
+    w->m = m;
+    if (nbhd_init(&w->nb, m) || fit_sync(w)) {
+        fit_work_clear(w);
+        return HX_ENOMEM;
+    }
+    return HX_OK;
+}
+
+void fit_work_clear(fit_work *w)
+{
+    nbhd_free(&w->nb);
+    free(w->A);
+    free(w->b);
+    free(w->resid);
+    free(w->xyz);
+    memset(w, 0, sizeof *w);
+}
+
 fit_work *fit_work_alloc(const mesh *m)
 {
     fit_work *w = hx_alloc(1, sizeof *w, "fit work space");
-    if (!w)
-        return NULL;
-    memset(w, 0, sizeof *w);
-    int mv = m->max_valence;
-    w->m = m;
-    w->cap = mv + mv * (mv > 0 ? mv - 1 : 0) + 1;
-    w->stamp = hx_alloc(m->nv, sizeof *w->stamp, "fit stamps");
-    w->idx = hx_alloc((size_t) w->cap, sizeof *w->idx, "fit neighbourhood");
-    w->A = hx_alloc((size_t) w->cap * FIT_NTERMS, sizeof *w->A, "fit design matrix");
-    w->b = hx_alloc((size_t) w->cap, sizeof *w->b, "fit right-hand side");
-    w->resid = hx_alloc((size_t) w->cap, sizeof *w->resid, "fit residual");
-    w->xyz = hx_alloc(3 * (size_t) w->cap, sizeof *w->xyz, "fit local coordinates");
-    if (!w->stamp || !w->idx || !w->A || !w->b || !w->resid || !w->xyz) {
-        fit_work_free(w);
+    if (w && fit_work_init(w, m)) {
+        free(w);
         return NULL;
     }
-    memset(w->stamp, 0, m->nv * sizeof *w->stamp);
-    w->mark = 0;
     return w;
 }
 
@@ -48,57 +56,45 @@ void fit_work_free(fit_work *w)
 {
     if (!w)
         return;
-    free(w->stamp);
-    free(w->idx);
+    fit_work_clear(w);
+    free(w);
+}
+
+int fit_sync(fit_work *w)
+{
+    w->idx = w->nb.idx;
+    w->cap = w->nb.cap;
+    if (w->cap + 1 <= w->acap)
+        return 0;
+    /* Grow the per-point arrays with the neighbourhood (room for the centre). */
+    size_t rows = (size_t) w->cap + 1;
     free(w->A);
     free(w->b);
     free(w->resid);
     free(w->xyz);
-    free(w);
+    w->A = hx_alloc(rows * FIT_NTERMS, sizeof *w->A, "fit design matrix");
+    w->b = hx_alloc(rows, sizeof *w->b, "fit right-hand side");
+    w->resid = hx_alloc(rows, sizeof *w->resid, "fit residual");
+    w->xyz = hx_alloc(3 * rows, sizeof *w->xyz, "fit local coordinates");
+    if (!w->A || !w->b || !w->resid || !w->xyz) {
+        w->acap = 0;
+        return -1;
+    }
+    w->acap = (int) rows;
+    return 0;
 }
 
-/* A fresh mark; on wrap-around (after 2^32 gathers) clear the stamps once. */
-static unsigned fit_next_mark(fit_work *w)
+int fit_rings(fit_work *w, size_t i, int k)
 {
-    if (++w->mark == 0) {
-        memset(w->stamp, 0, w->m->nv * sizeof *w->stamp);
-        w->mark = 1;
-    }
-    return w->mark;
-}
-
-/* Append the unmarked members of vertex v's ring to w->idx. */
-static int fit_add_ring(fit_work *w, size_t v, unsigned mark, int n)
-{
-    const mesh *m = w->m;
-    for (int a = m->ring_off[v]; a < m->ring_off[v + 1]; a++) {
-        int q = m->ring[a];
-        if (w->stamp[q] != mark) {
-            w->stamp[q] = mark;
-            HX_ASSERT(n < w->cap);
-            w->idx[n++] = q;
-        }
-    }
+    int n = nbhd_rings(&w->nb, i, k);
+    if (n < 0 || fit_sync(w))
+        return -1;
     return n;
 }
 
-int fit_ring1(fit_work *w, size_t i)
-{
-    unsigned mark = fit_next_mark(w);
-    w->stamp[i] = mark;
-    return fit_add_ring(w, i, mark, 0);
-}
+int fit_ring1(fit_work *w, size_t i) { return fit_rings(w, i, 1); }
 
-int fit_ring2(fit_work *w, size_t i)
-{
-    unsigned mark = fit_next_mark(w);
-    w->stamp[i] = mark;
-    int n1 = fit_add_ring(w, i, mark, 0);
-    int n = n1;
-    for (int a = 0; a < n1; a++)
-        n = fit_add_ring(w, (size_t) w->idx[a], mark, n);
-    return n;
-}
+int fit_ring2(fit_work *w, size_t i) { return fit_rings(w, i, 2); }
 
 vec3 fit_area_normal(const mesh *m, size_t i)
 {
@@ -126,8 +122,8 @@ void fit_frame_make(vec3 o, vec3 n, fit_frame *fr)
 }
 
 /* Exponents of the graded monomials: term k is X^fit_ex[k] Y^fit_ey[k]. */
-static const int fit_ex[FIT_NTERMS] = {0, 1, 0, 2, 1, 0, 3, 2, 1, 0};
-static const int fit_ey[FIT_NTERMS] = {0, 0, 1, 0, 1, 2, 0, 1, 2, 3};
+static const int fit_ex[FIT_NTERMS] = {0, 1, 0, 2, 1, 0, 3, 2, 1, 0, 4, 3, 2, 1, 0};
+static const int fit_ey[FIT_NTERMS] = {0, 0, 1, 0, 1, 2, 0, 1, 2, 3, 0, 1, 2, 3, 4};
 
 #if defined(__GNUC__)
 #define FIT_INLINE static inline __attribute__((always_inline))
@@ -166,30 +162,30 @@ FIT_INLINE int fit_poly_k(fit_work *w, const fit_frame *fr, int np, const int de
     /* Normal equations of the scaled Vandermonde system, from the moments
      * mo[fit_term(i, j)] = sum X'^i Y'^j (i + j <= 2 deg; X' = X / r, Y' = Y / r):
      * G_kl = mo[ex_k + ex_l, ey_k + ey_l] and R_k = sum Z X'^ex_k Y'^ey_k.            */
-    double mo[28] = {0}, R[FIT_NTERMS] = {0};
+    double mo[FIT_NMOM] = {0}, R[FIT_NTERMS] = {0};
     const double ir = 1.0 / r;
     for (int a = 0; a < np; a++) {
         double X = xyz[3 * a] * ir, Y = xyz[3 * a + 1] * ir, Z = xyz[3 * a + 2];
         double xp[2 * FIT_MAXDEG + 1], yp[2 * FIT_MAXDEG + 1];
         xp[0] = yp[0] = 1.0;
-#pragma GCC unroll 28
+#pragma GCC unroll 45
         for (int e = 1; e <= d2; e++) {
             xp[e] = xp[e - 1] * X;
             yp[e] = yp[e - 1] * Y;
         }
-#pragma GCC unroll 28
+#pragma GCC unroll 45
         for (int d = 2 * first; d <= d2; d++)
-#pragma GCC unroll 28
+#pragma GCC unroll 45
             for (int j = 0; j <= d; j++)
                 mo[d * (d + 1) / 2 + j] += xp[d - j] * yp[j];
-#pragma GCC unroll 28
+#pragma GCC unroll 45
         for (int k = first; k < nterm; k++)
             R[k - first] += Z * (xp[fit_ex[k]] * yp[fit_ey[k]]);
     }
     double G[FIT_NTERMS * FIT_NTERMS];
-#pragma GCC unroll 28
+#pragma GCC unroll 45
     for (int k = first; k < nterm; k++)
-#pragma GCC unroll 28
+#pragma GCC unroll 45
         for (int l = k; l < nterm; l++)
             G[(k - first) * p + (l - first)] = mo[fit_term(fit_ex[k] + fit_ex[l], fit_ey[k] + fit_ey[l])];
     /* Scaled Cholesky (harness/lsq.h); when the conditioning check refuses, the
@@ -201,12 +197,12 @@ FIT_INLINE int fit_poly_k(fit_work *w, const fit_frame *fr, int np, const int de
             double *row = w->A + (size_t) a * p;
             double xp[FIT_MAXDEG + 1], yp[FIT_MAXDEG + 1];
             xp[0] = yp[0] = 1.0;
-#pragma GCC unroll 28
+#pragma GCC unroll 45
             for (int e = 1; e <= deg; e++) {
                 xp[e] = xp[e - 1] * X;
                 yp[e] = yp[e - 1] * Y;
             }
-#pragma GCC unroll 28
+#pragma GCC unroll 45
             for (int k = first; k < nterm; k++)
                 row[k - first] = xp[fit_ex[k]] * yp[fit_ey[k]];
             w->b[a] = xyz[3 * a + 2];
@@ -215,8 +211,8 @@ FIT_INLINE int fit_poly_k(fit_work *w, const fit_frame *fr, int np, const int de
             return FIT_SINGULAR;
     }
     /* Undo the scaling: c_ij = c'_ij / r^(i+j). */
-    double rd[FIT_MAXDEG + 1] = {1.0, r, r * r, r * r * r};
-#pragma GCC unroll 28
+    double rd[FIT_MAXDEG + 1] = {1.0, r, r * r, r * r * r, r * r * r * r};
+#pragma GCC unroll 45
     for (int k = first; k < nterm; k++)
         c[k] = w->sol[k - first] / rd[fit_ex[k] + fit_ey[k]];
     return FIT_OK;
@@ -225,14 +221,16 @@ FIT_INLINE int fit_poly_k(fit_work *w, const fit_frame *fr, int np, const int de
 int fit_poly(fit_work *w, const fit_frame *fr, int np, int deg, int with_const,
              double c[FIT_NTERMS])
 {
-    HX_ASSERT(deg >= 1 && deg <= FIT_MAXDEG && np >= 0 && np <= w->cap);
+    HX_ASSERT(deg >= 1 && deg <= FIT_MAXDEG && np >= 0 && np <= w->cap + 1 && np <= w->acap);
     switch (deg * 2 + !with_const) {
     case 2: return fit_poly_k(w, fr, np, 1, 0, c);
     case 3: return fit_poly_k(w, fr, np, 1, 1, c);
     case 4: return fit_poly_k(w, fr, np, 2, 0, c);
     case 5: return fit_poly_k(w, fr, np, 2, 1, c);
     case 6: return fit_poly_k(w, fr, np, 3, 0, c);
-    default: return fit_poly_k(w, fr, np, 3, 1, c);
+    case 7: return fit_poly_k(w, fr, np, 3, 1, c);
+    case 8: return fit_poly_k(w, fr, np, 4, 0, c);
+    default: return fit_poly_k(w, fr, np, 4, 1, c);
     }
 }
 
@@ -304,7 +302,8 @@ void fit_point_nan(surf_point *p)
         p->x[a] = p->n[a] = p->d1[a] = p->d2[a] = nan;
 }
 
-/* Copy one vertex's result (or its NaNs) to the outputs. */
+/* Copy one vertex's result (or its NaNs) to the outputs; the fitted normal too
+ * when the runner asked for it (out->n: a normal source).                      */
 static void fit_store(est_out *out, size_t i, const surf_point *p)
 {
     out->H[i] = p->H;
@@ -313,23 +312,34 @@ static void fit_store(est_out *out, size_t i, const surf_point *p)
     out->k2[i] = p->k2;
     for (int a = 0; a < 3; a++)
         out->d1[3 * i + a] = p->d1[a];
+    if (out->n)
+        for (int a = 0; a < 3; a++)
+            out->n[3 * i + a] = p->n[a];
 }
 
 typedef struct {
     const mesh *m;
     est_out *out;
-    int deg, with_const, hood;
+    int deg, with_const, hood, rings;
 } fit_ctx;
 
-static void *fit_alloc(const void *ctx)
+static size_t fit_size(const void *ctx)
 {
-    return fit_work_alloc(((const fit_ctx *) ctx)->m);
+    (void) ctx;
+    return sizeof(fit_work);
 }
 
-static void fit_release(void *w)
+static int fit_init(const void *ctx, void *w)
 {
-    fit_work_free(w);
+    return fit_work_init(w, ((const fit_ctx *) ctx)->m);
 }
+
+static void fit_clear(void *w)
+{
+    fit_work_clear(w);
+}
+
+static const vloop_type fit_scratch = {"fit work space", fit_size, fit_init, fit_clear};
 
 static void fit_vertex(const void *ctx, void *scratch, size_t i)
 {
@@ -344,20 +354,30 @@ static void fit_vertex(const void *ctx, void *scratch, size_t i)
         fit_frame fr;
         double c[FIT_NTERMS];
         fit_frame_make(v3_load(m->x + 3 * i), N, &fr);
-        int ok;
-        if (cx->hood == FIT_HOOD_RING2_CENTRE) {
-            /* The two-ring and P. */
-            int np = fit_ring2(w, i);
-            w->idx[np++] = (int) i;
-            ok = fit_poly(w, &fr, np, cx->deg, cx->with_const, c) == FIT_OK;
-        } else {
+        int ok, np;
+        switch (cx->hood) {
+        case FIT_HOOD_RINGS_CENTRE:
+            /* The k-ring and P. */
+            np = fit_rings(w, i, cx->rings);
+            ok = np >= 0;
+            if (ok) {
+                w->idx[np++] = (int) i;
+                ok = fit_poly(w, &fr, np, cx->deg, cx->with_const, c) == FIT_OK;
+            }
+            break;
+        case FIT_HOOD_RINGS:
+            np = fit_rings(w, i, cx->rings);
+            ok = np >= 0 && fit_poly(w, &fr, np, cx->deg, cx->with_const, c) == FIT_OK;
+            break;
+        default:
             /* One-ring fit, else the two-ring. */
-            int np = fit_ring1(w, i);
+            np = fit_ring1(w, i);
             ok = np >= FIT_RING1_MIN && fit_poly(w, &fr, np, cx->deg, cx->with_const, c) == FIT_OK;
             if (!ok) {
                 np = fit_ring2(w, i);
-                ok = fit_poly(w, &fr, np, cx->deg, cx->with_const, c) == FIT_OK;
+                ok = np >= 0 && fit_poly(w, &fr, np, cx->deg, cx->with_const, c) == FIT_OK;
             }
+            break;
         }
         if (ok)
             fit_graph_shape(&fr, c, &p);
@@ -365,10 +385,11 @@ static void fit_vertex(const void *ctx, void *scratch, size_t i)
     fit_store(cx->out, i, &p);
 }
 
-int fit_estimate(const mesh *m, est_out *out, int deg, int with_const, int hood)
+int fit_estimate(const mesh *m, est_out *out, int deg, int with_const, int hood, int rings)
 {
-    fit_ctx c = {m, out, deg, with_const, hood};
+    HX_ASSERT(deg >= 1 && deg <= FIT_MAXDEG && rings >= 1);
+    fit_ctx c = {m, out, deg, with_const, hood, rings};
     int status;
-    VLOOP_RUN(status, m, &c, fit_alloc, fit_release, fit_vertex);
+    VLOOP_RUN(status, m, &c, &fit_scratch, fit_vertex);
     return status;
 }

@@ -1,19 +1,21 @@
-/* fit.h: neighbourhoods and local polynomial height fits (shared kernel of the
- * fitting estimators quadric, jet2, jet3; iccm uses fit_frame_make).
+/* fit.h: local polynomial height fits (shared kernel of the fitting estimators
+ * quadric, jet, jet2, jet3; iccm uses fit_frame_make).
  *
- * Neighbourhoods.  fit_ring1 / fit_ring2 gather the one-ring (the ring of vertex i)
- * or the two-ring (the one-ring plus the rings of its members), without i and without
- * duplicates, into w->idx[0..count-1] and return count.  Order: the one-ring in ring
- * order, then the new vertices of each neighbour's ring in the order met, so the
- * result is deterministic.  Deduplication uses a stamp array of size nv with a
- * running mark, so no gather ever clears an O(nv) array.  A non-manifold or isolated
+ * Neighbourhoods (harness/nbhd.h).  fit_rings(w, i, k) gathers the k-ring of vertex
+ * i (every vertex within k edges), without i and without duplicates, into
+ * w->idx[0..count-1] and returns count (-1 when the scratch could not grow; the
+ * vertex fails).  Order: layer by layer, the one-ring in ring order, then the new
+ * vertices of each ring of the previous layer in the order met, so the result is
+ * deterministic; fit_ring1 / fit_ring2 are k = 1 and 2.  A non-manifold or isolated
  * vertex has an empty ring (count 0); boundary vertices gather their open fans.
  *
- * Work space.  fit_work_alloc(m) allocates the stamp array (nv) and the scratch of
- * the least-squares solve, sized by m->max_valence (the two-ring has at most
- * mv + mv (mv - 1) vertices, plus the centre).  One work space per thread per compute
- * call: allocate it inside the "omp parallel" region, never share it.  NULL after
- * reporting HX_ENOMEM.  fit_work_free(NULL) is a no-op.
+ * Work space.  fit_work_alloc(m) allocates a neighbourhood scratch (nbhd_init: the
+ * stamp array and a growing list) and the per-point arrays of the least-squares
+ * solve, which fit_sync grows with the list (w->cap; room for cap + 1 points, the
+ * centre included): no fixed two-ring capacity, and after the first few vertices
+ * no gather allocates.  One work space per thread per compute call: allocate it
+ * inside the "omp parallel" region, never share it.  NULL after reporting
+ * HX_ENOMEM.  fit_work_free(NULL) is a no-op.
  *
  * Local frame.  fit_frame_make(o, n): origin o, z axis the unit vector n, and an
  * orthonormal tangent pair t1, t2 with t1 x t2 = n, so a right-handed frame whose +z
@@ -24,12 +26,12 @@
  * w->idx[0..np-1] (a gathered neighbourhood; a caller that wants the centre vertex
  * as a data point appends it, w->idx[np++] = i: cap leaves room for it),
  *   Z = sum_{1 <= i+j <= deg} c_ij X^i Y^j   (+ c_00 when with_const)
- * for deg = 1, 2 or 3.  Conditioning: X and Y are divided by the neighbourhood radius
+ * for deg = 1, 2, 3 or 4.  Conditioning: X and Y are divided by the neighbourhood radius
  * r = max sqrt(X^2 + Y^2) before the solve, so every monomial is at most 1 in size,
  * and the coefficients are rescaled by r^-(i+j) afterwards.  The solve: the normal
  * equations G c = R of the scaled Vandermonde system are formed from the moments
  * sum X^i Y^j (i + j <= 2 deg: 28 sums for the cubic instead of the 55 products of
- * G per point) and solved by lsq_chol (harness/lsq.h: scaled Cholesky); when its
+ * G per point, 45 for the quartic) and solved by lsq_chol (harness/lsq.h: scaled Cholesky); when its
  * conditioning bound refuses them (condition above 1e3, fewer than 1 vertex in
  * 10^4 on the bench mesh) the design matrix is built on the work space and solved by
  * the pivoted QR (lsq_solve_qrpt).  The system counts as rank deficient when
@@ -37,7 +39,7 @@
  * design, not a tuning constant; systems lsq_chol accepts are far from it); nearly
  * singular systems are not caught and show up as large errors.
  * c[FIT_NTERMS] gets the coefficients in graded order, index fit_term(i, j):
- *   1, X, Y, X^2, XY, Y^2, X^3, X^2 Y, X Y^2, Y^3;
+ *   1, X, Y, X^2, XY, Y^2, X^3, X^2 Y, X Y^2, Y^3, X^4, X^3 Y, ..., Y^4;
  * unused entries (c_00 without a constant, degrees above deg) are 0.
  * Returns FIT_OK, FIT_FEW (fewer rows than unknowns), or FIT_SINGULAR (rank
  * deficient, zero radius, or non-finite data).  Nothing is allocated.
@@ -52,29 +54,37 @@
  * d1 comes from the closed-form eigenvector instead of atan2, cos and sin (the same
  * direction and sign to round-off; estimators/test_lsq.c).
  *
- * The fitting estimators' vertex loop.  fit_estimate(m, out, deg, with_const, hood)
- * fits, at every vertex P, the height polynomial of degree deg (fit_poly, with or
- * without c_00) in the frame fit_frame_make(P, fit_area_normal(m, P)) over the
- * neighbourhood hood:
- *   FIT_HOOD_RING2_CENTRE   the two-ring plus P itself (jet2, jet3);
+ * The fitting estimators' vertex loop.  fit_estimate(m, out, deg, with_const, hood,
+ * rings) fits, at every vertex P, the height polynomial of degree deg (fit_poly,
+ * with or without c_00) in the frame fit_frame_make(P, fit_area_normal(m, P)) over
+ * the neighbourhood hood:
+ *   FIT_HOOD_RINGS_CENTRE   the k-ring (k = rings) plus P itself (jet, jet2, jet3);
+ *   FIT_HOOD_RINGS          the k-ring without P (quadric(rings=k), k >= 2: without
+ *                           a constant term P would be a zero row);
  *   FIT_HOOD_RING1_ELSE_RING2  the one-ring if it has at least FIT_RING1_MIN vertices
  *                           and its fit succeeds, else the two-ring (quadric);
- * and writes H, K, k1, k2, d1 of fit_graph_shape into out (EST_TENSOR fields), NaN
- * where the area normal or the fit fails.  One fit_work per thread (the vertex loop
+ * and writes H, K, k1, k2, d1 of fit_graph_shape into out (EST_TENSOR fields), and
+ * the unit normal of the fitted graph at (0, 0) into out->n when the runner
+ * allocated it (the estimator serves as a normal source: gives_normal), NaN where
+ * the area normal or the fit fails.  A degree-d jet's first-order coefficients have
+ * error O(h^d) (Cazals and Pouget, Sec. 3), so its normal converges at order d.  One fit_work per thread (the vertex loop
  * of harness/vloop.h).  HX_OK, or HX_ENOMEM after reporting.                        */
 #ifndef FIT_H
 #define FIT_H
 
 #include "mesh.h"
 #include "vec3.h"
-#include "../estimators/estimator.h"
-#include "../surfaces/surface.h"
+#include "estbase.h"
 
 #include <stddef.h>
 
-enum { FIT_MAXDEG = 3, FIT_NTERMS = 10 };
+#include "nbhd.h"
+
+/* Degree at most 4: FIT_NTERMS = 15 monomials (15 unknowns <= LSQ_MAXN), FIT_NMOM
+ * = 45 moments X^i Y^j with i + j <= 8.                                            */
+enum { FIT_MAXDEG = 4, FIT_NTERMS = 15, FIT_NMOM = 45 };
 enum { FIT_OK = 0, FIT_FEW = 1, FIT_SINGULAR = 2 };
-enum { FIT_HOOD_RING2_CENTRE = 0, FIT_HOOD_RING1_ELSE_RING2 = 1 };
+enum { FIT_HOOD_RINGS_CENTRE = 0, FIT_HOOD_RING1_ELSE_RING2 = 1, FIT_HOOD_RINGS = 2 };
 
 /* Fewest one-ring vertices FIT_HOOD_RING1_ELSE_RING2 fits before taking the two-ring
  * (one more than the 5 unknowns of the quadric without constant).                */
@@ -84,14 +94,14 @@ enum { FIT_HOOD_RING2_CENTRE = 0, FIT_HOOD_RING1_ELSE_RING2 = 1 };
 #define FIT_RANK_TOL 1e-12
 
 typedef struct {
-    const mesh *m;
-    unsigned *stamp;    /* nv; stamp[j] == mark: j gathered by the current call */
-    unsigned mark;
-    int *idx;           /* gathered vertices, room for cap */
-    int cap;            /* largest two-ring plus one (the centre) */
-    double *A, *b;      /* cap by FIT_NTERMS design matrix, cap right-hand side */
-    double *resid;      /* cap, least-squares scratch */
-    double *xyz;        /* 3 cap, local coordinates of the gathered points */
+    const mesh *m;      /* the mesh fit_poly reads positions from */
+    nbhd nb;            /* the neighbourhood scratch (harness/nbhd.h) */
+    int *idx;           /* = nb.idx after every gather: room for cap + 1 */
+    int cap;            /* = nb.cap */
+    int acap;           /* rows of the arrays below (>= cap + 1) */
+    double *A, *b;      /* acap by FIT_NTERMS design matrix, acap right-hand side */
+    double *resid;      /* acap, least-squares scratch */
+    double *xyz;        /* 3 acap, local coordinates of the gathered points */
     double sol[FIT_NTERMS];
 } fit_work;
 
@@ -101,9 +111,18 @@ typedef struct {
 
 fit_work *fit_work_alloc(const mesh *m);
 void fit_work_free(fit_work *w);
+/* The same in a caller's block (the vertex loop's per-thread scratch, vloop.h):
+ * HX_OK, or HX_ENOMEM after reporting with w left clearable; fit_work_clear frees
+ * what init allocated and zeroes w.                                              */
+int fit_work_init(fit_work *w, const mesh *m);
+void fit_work_clear(fit_work *w);
 
+int fit_rings(fit_work *w, size_t i, int k);
 int fit_ring1(fit_work *w, size_t i);
 int fit_ring2(fit_work *w, size_t i);
+/* After a gather into w->nb by other means: mirror idx and cap, grow the arrays
+ * (0, or -1 out of memory, reported).                                           */
+int fit_sync(fit_work *w);
 
 /* Unit area-weighted normal of the fan of vertex i: the sum of the cross products
  * (Q_j - P) x (Q_{j+1} - P) over the fan's faces (open fans: their m - 1 faces),
@@ -121,7 +140,7 @@ void fit_graph_shape(const fit_frame *fr, const double c[FIT_NTERMS], surf_point
 /* All curvature fields of p set to NaN (a failed vertex). */
 void fit_point_nan(surf_point *p);
 
-int fit_estimate(const mesh *m, est_out *out, int deg, int with_const, int hood);
+int fit_estimate(const mesh *m, est_out *out, int deg, int with_const, int hood, int rings);
 
 /* Index of the coefficient of X^i Y^j in c (graded order). */
 static inline int fit_term(int i, int j)

@@ -14,7 +14,7 @@
 #ifndef SHAPE_H
 #define SHAPE_H
 
-#include "../surfaces/surface.h"
+#include "estbase.h"
 
 void shape_from_derivs(const double xu[3], const double xv[3], const double xuu[3],
                        const double xuv[3], const double xvv[3], surf_point *p);

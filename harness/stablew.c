@@ -17,14 +17,13 @@
 #include <gsl/gsl_vector.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
-stablew_ws *stablew_ws_alloc(int cap)
+int stablew_ws_init(stablew_ws *ws, int cap)
 {
+    memset(ws, 0, sizeof *ws);
     if (cap < 1)
         cap = 1;
-    stablew_ws *ws = hx_alloc(1, sizeof *ws, "stablew workspace");
-    if (!ws)
-        return NULL;
     ws->cap = cap;
     /* One block: k, ang, phi, w, wt (cap each), t (3 cap), U (STABLEW_PMAX cap). */
     size_t c = (size_t) cap;
@@ -33,11 +32,8 @@ stablew_ws *stablew_ws_alloc(int cap)
     if (!ws->k || !ws->eig) {
         if (ws->k && !ws->eig)
             HX_REPORT(HX_ENOMEM, "out of memory: stablew eigen workspace");
-        free(ws->k);
-        if (ws->eig)
-            gsl_eigen_symmv_free(ws->eig);
-        free(ws);
-        return NULL;
+        stablew_ws_clear(ws);
+        return HX_ENOMEM;
     }
     ws->ang = ws->k + c;
     ws->phi = ws->ang + c;
@@ -45,6 +41,24 @@ stablew_ws *stablew_ws_alloc(int cap)
     ws->wt = ws->w + c;
     ws->t = ws->wt + c;
     ws->U = ws->t + 3 * c;
+    return HX_OK;
+}
+
+void stablew_ws_clear(stablew_ws *ws)
+{
+    if (ws->eig)
+        gsl_eigen_symmv_free(ws->eig);
+    free(ws->k);
+    memset(ws, 0, sizeof *ws);
+}
+
+stablew_ws *stablew_ws_alloc(int cap)
+{
+    stablew_ws *ws = hx_alloc(1, sizeof *ws, "stablew workspace");
+    if (ws && stablew_ws_init(ws, cap)) {
+        free(ws);
+        return NULL;
+    }
     return ws;
 }
 
@@ -52,8 +66,7 @@ void stablew_ws_free(stablew_ws *ws)
 {
     if (!ws)
         return;
-    gsl_eigen_symmv_free(ws->eig);
-    free(ws->k);
+    stablew_ws_clear(ws);
     free(ws);
 }
 
@@ -202,15 +215,23 @@ typedef struct {
 } stablew_ctx;
 
 /* Per-thread workspace; no allocation per vertex. */
-static void *stablew_alloc(const void *ctx)
+static size_t stablew_size(const void *ctx)
 {
-    return stablew_ws_alloc(((const stablew_ctx *) ctx)->m->max_valence);
+    (void) ctx;
+    return sizeof(stablew_ws);
 }
 
-static void stablew_release(void *ws)
+static int stablew_init(const void *ctx, void *ws)
 {
-    stablew_ws_free(ws);
+    return stablew_ws_init(ws, ((const stablew_ctx *) ctx)->m->max_valence);
 }
+
+static void stablew_clear(void *ws)
+{
+    stablew_ws_clear(ws);
+}
+
+static const vloop_type stablew_scratch = {"stablew workspace", stablew_size, stablew_init, stablew_clear};
 
 static void stablew_vertex(const void *ctx, void *scratch, size_t i)
 {
@@ -228,7 +249,7 @@ int stablew_compute(const mesh *m, const double *n, est_out *out, stablew_vertex
 {
     stablew_ctx c = {m, n, out, fn};
     int status;
-    VLOOP_RUN(status, m, &c, stablew_alloc, stablew_release, stablew_vertex);
+    VLOOP_RUN(status, m, &c, &stablew_scratch, stablew_vertex);
     return status;
 }
 

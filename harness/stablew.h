@@ -74,7 +74,7 @@
 #ifndef STABLEW_H
 #define STABLEW_H
 
-#include "../estimators/estimator.h"
+#include "estbase.h"
 #include "mesh.h"
 #include "vec3.h"
 
@@ -100,6 +100,11 @@ typedef struct {
 /* NULL after reporting HX_ENOMEM.  stablew_ws_free(NULL) is a no-op. */
 stablew_ws *stablew_ws_alloc(int cap);
 void stablew_ws_free(stablew_ws *ws);
+/* The same in a caller's block (the vertex loop's scratch, vloop.h): HX_OK, or
+ * HX_ENOMEM after reporting with ws left clearable; stablew_ws_clear frees what
+ * init allocated and zeroes ws.                                                 */
+int stablew_ws_init(stablew_ws *ws, int cap);
+void stablew_ws_clear(stablew_ws *ws);
 
 /* Load vertex i with normal n[3] into ws (k, ang = signed beta, t, phi, e1, e2).
  * Returns the valence m >= 3, or -1 (not interior, m > cap, non-finite data).      */

@@ -47,7 +47,7 @@
 #ifndef TENSOR2_H
 #define TENSOR2_H
 
-#include "../estimators/estimator.h"
+#include "estbase.h"
 #include "vec3.h"
 
 #include <math.h>

@@ -421,7 +421,7 @@ static void test_describe(void)
     static const struct {
         const char *name, *want;
     } typos[] = {{"tangnet", "tangent"},   {"torsu", "torus"},       {"Enneper", "enneper"},
-                 {"jet4", "jet2"},         {"normal_maxx", "normal_max"}, {"stable-gauss", "stable_gauss"},
+                 {"jet4", "jet"},          {"normal_maxx", "normal_max"}, {"stable-gauss", "stable_gauss"},
                  {"cotan_voronio", "cotan_voronoi"}};
     for (size_t k = 0; k < sizeof typos / sizeof typos[0]; k++) {
         char *av[] = {"describe", (char *) typos[k].name};

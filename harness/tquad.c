@@ -19,11 +19,13 @@ typedef struct {
 } tquad_ctx;
 
 /* Per-thread scratch: k, angles, tangents (3 cap), w, w~. */
-static void *tquad_alloc(const void *ctx)
+static size_t tquad_size(const void *ctx)
 {
     const tquad_ctx *c = ctx;
-    return vloop_doubles(7 * (size_t) c->m->max_valence, "tquad scratch");
+    return vloop_doubles_size(7 * (size_t) c->m->max_valence);
 }
+
+static const vloop_type tquad_scratch = {"tquad scratch", tquad_size, NULL, NULL};
 
 static void tquad_vertex(const void *ctx, void *scratch, size_t i)
 {
@@ -60,6 +62,6 @@ int tquad_compute(const mesh *m, const double *n, est_out *out, int use_beta)
 {
     tquad_ctx c = {m, n, out, use_beta};
     int status;
-    VLOOP_RUN(status, m, &c, tquad_alloc, free, tquad_vertex);
+    VLOOP_RUN(status, m, &c, &tquad_scratch, tquad_vertex);
     return status;
 }

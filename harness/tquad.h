@@ -15,7 +15,7 @@
 #ifndef TQUAD_H
 #define TQUAD_H
 
-#include "../estimators/estimator.h"
+#include "estbase.h"
 #include "mesh.h"
 
 int tquad_compute(const mesh *m, const double *n, est_out *out, int use_beta);

@@ -14,9 +14,14 @@
  *                  the positions of its one-ring and writes three doubles (no
  *                  arithmetic to speak of), timed like an estimator (one thread and
  *                  all threads); tangent and the normals have targets relative to it
- *   every estimator of est_registry (normal = the exact normal when it needs one):
- *                  compute() R times with one thread and R times with all threads
- *                  (omp_set_num_threads), outputs allocated and NaN-filled once.
+ *   every estimator of est_registry at its defaults, then the parameterised specs
+ *                  of --specs (default BENCH_SPECS: jet(degree=4)), each with the
+ *                  exact normal when it needs one: compute R times with one thread
+ *                  and R times with all threads (omp_set_num_threads), outputs
+ *                  allocated and NaN-filled once, timed by est_run_into (the one
+ *                  caller of compute, estimators/estimator.h): one-thread rows are
+ *                  the process's CPU time of compute (robust on a loaded machine),
+ *                  all-threads rows its wall time.
  * Time per vertex t = seconds / N; a row gives the median, min, max and the
  * quartiles q1, q3 over the R runs (the spread says how noisy the machine was).
  * R = 11 at N <= 2e4 (--repeats-small: short runs, where a thread that the
@@ -68,12 +73,12 @@
  * at every size >= 1e6 measured (and at the largest size otherwise); and, with
  * --table1 EXP, the timing column of Table 1 of Langer, Belyaev, Seidel, "Exact and
  * interpolatory quadratures for curvature tensor estimation" (2007): seconds for the
- * whole mesh of that study (torus 63 x 63), one thread, median of --table1-repeats
+ * whole mesh of that study (torus 63 x 63), one thread, CPU time of compute, median of --table1-repeats
  * runs, beside the paper's 2007 seconds (1.8 GHz Xeon).
  *
  * Usage: bench [-o TABLE] [--table1 EXP] [--table1-out FILE] [--sizes N,N,...]
  *              [--repeats R] [--repeats-small R] [--repeats-large R] [--budget S] [--skip-slow NS]
- *              [--only NAME,NAME,...] [--threads T] [--sampler NAME]
+ *              [--only NAME,NAME,...] [--specs SPEC,...] [--threads T] [--sampler NAME]
  *              [--sampler-sizes N,N,...] [--no-samplers]
  *        bench --summary TABLE      (exponents and targets of an existing table)
  * Exit status 0 (targets are recorded, not asserted), 1 on an error, 2 usage.   */
@@ -102,6 +107,7 @@
 #define BENCH_MAXREP 64
 #define BENCH_MAXROW 2048
 #define BENCH_MAXEST 256
+#define BENCH_MAXSPEC 16
 
 typedef struct {
     char name[64];
@@ -128,7 +134,12 @@ typedef struct {
     size_t nssize;          /* --sampler-sizes */
     double ssize[BENCH_MAXSIZE];
     int samplers;           /* time every sampler (0: --no-samplers) */
+    est_spec specs[BENCH_MAXSPEC];  /* --specs: parameterised estimators after the registry */
+    int nspec;
 } bench_opts;
+
+/* The specs timed after the registry's defaults (the issue's order-2 candidates). */
+#define BENCH_SPECS "jet(degree=4)"
 
 #define BENCH_MINRUNS 5
 #define BENCH_SLOWRUNS 3
@@ -387,6 +398,7 @@ static const struct {
     {"rusinkiewicz", 2.5, 0.0, 1},        {"normal_uniform", 0.0, 3.0, 1},
     {"normal_area", 0.0, 3.0, 1},         {"normal_angle", 0.0, 3.0, 1},
     {"normal_max", 0.0, 3.0, 1},          {"normal_meancurv", 0.0, 3.0, 1},
+    {"jet(degree=4)", 0.5, 0.0, 1},       /* issue 12: the degree-4 jet, >= 0.5 M/s */
 };
 
 /* 2: a target of the performance issue (and the touch floor they are judged
@@ -404,17 +416,25 @@ static int target_level(const char *name)
 /* Outputs come from est_out_alloc (NaN-filled, so no page is first touched while
  * timing) and go back through est_out_free (estimators/estimator.h).             */
 
-/* Time one estimator R times on m with the given thread count, into a row. */
-static int time_estimator(const estimator *e, const mesh *m, const double *n, est_out *o, int threads,
+/* One timed entry: an estimator with its parameters and its row name. */
+typedef struct {
+    const estimator *e;
+    double par[EST_MAXPAR];
+    const char *name;       /* e->name, or the spec's name with its parameters */
+} bench_est;
+
+/* Time one estimator R times on m with the given thread count, into a row: the
+ * CPU time of compute with one thread, its wall time with more (est_run_into). */
+static int time_estimator(const bench_est *be, const mesh *m, const double *n, est_out *o, int threads,
                           int R, double budget, int min_runs, bench_row *row)
 {
     double t[BENCH_MAXREP];
     set_threads(threads);
     int runs = R;
     for (int r = 0; r < runs; r++) {
-        double t0 = hx_now();
-        int rc = est_compute_default(e, m, e->needs_normal ? n : NULL, o);
-        t[r] = hx_now() - t0;
+        est_timing tm;
+        int rc = est_run_into(be->e, be->par, m, n, o, &tm);
+        t[r] = threads == 1 ? tm.cpu : tm.wall;
         if (rc) {
             snprintf(row->status, sizeof row->status, "failed");
             return rc;
@@ -580,28 +600,38 @@ static int bench_size(const bench_opts *bo, double N, double *prev_ns)
     double mb_run = mesh_bytes(m) / (double) nv;
 
     /* Step 4: the touch floor and every estimator, one thread and all threads. */
-    const estimator *list[BENCH_MAXEST];
+    static bench_est list[BENCH_MAXEST];
     int nlist = 0;
-    list[nlist++] = &bench_touch;
+    list[nlist].e = &bench_touch;
+    list[nlist++].name = bench_touch.name;
     for (const estimator *const *ep = est_registry; *ep; ep++) {
         HX_ASSERT(nlist < BENCH_MAXEST);
-        list[nlist++] = *ep;
+        list[nlist].e = *ep;
+        est_defaults(*ep, list[nlist].par);
+        list[nlist++].name = (*ep)->name;
+    }
+    for (int s = 0; s < bo->nspec; s++) {
+        HX_ASSERT(nlist < BENCH_MAXEST);
+        list[nlist].e = bo->specs[s].e;
+        memcpy(list[nlist].par, bo->specs[s].par, sizeof list[nlist].par);
+        list[nlist++].name = bo->specs[s].name;
     }
     for (int k = 0; k < nlist && !rc; k++) {
-        const estimator *e = list[k];
-        if (!selected(bo->only, e->name))
+        const estimator *e = list[k].e;
+        const char *ename = list[k].name;
+        if (!selected(bo->only, ename))
             continue;
         int with_n = e->needs_normal || e->kind == EST_NORMAL;
         double model = mb_run + (with_n ? 24.0 : 0.0) + 8.0 * truth_doubles(e->kind) + 8.0 * out_doubles(e->kind) + 8.0;
         if (large && prev_ns[k] > bo->skip_slow) {
             for (int c = 0; c < nthr; c++) {
-                bench_row *row = add_row(e->name, e == &bench_touch ? "mesh" : est_kind_name(e->kind), nv,
+                bench_row *row = add_row(ename, e == &bench_touch ? "mesh" : est_kind_name(e->kind), nv,
                                          info.h, thr[c]);
                 snprintf(row->status, sizeof row->status, "skipped");
                 row->bytes_model = model;
             }
             printf("bench: %-20s skipped at %zu vertices (%.0f ns per vertex > %.0f at the previous size)\n",
-                   e->name, nv, prev_ns[k], bo->skip_slow);
+                   ename, nv, prev_ns[k], bo->skip_slow);
             fflush(stdout);
             prev_ns[k] = (double) NAN;
             continue;
@@ -618,17 +648,17 @@ static int bench_size(const bench_opts *bo, double N, double *prev_ns)
         memset(extra, 0, nextra * sizeof *extra);
         int have_rss = rss_reset();
         for (int c = 0; c < nthr && !rc; c++) {
-            bench_row *row = add_row(e->name, e == &bench_touch ? "mesh" : est_kind_name(e->kind), nv, info.h,
+            bench_row *row = add_row(ename, e == &bench_touch ? "mesh" : est_kind_name(e->kind), nv, info.h,
                                      thr[c]);
             row->bytes_model = model;
             /* Five runs at least for the targets (one thread; at N >= 5e6 only the
              * performance issue's); the other rows may get BENCH_SLOWRUNS when five
              * would not fit the budget, and the all-threads rows at N >= 5e6 get
              * that many, so that make bench stays near ten minutes.                */
-            int level = target_level(e->name);
+            int level = target_level(ename);
             int min_runs = c == 0 && (level == 2 || (level == 1 && !large)) ? BENCH_MINRUNS : BENCH_SLOWRUNS;
             int Rc = c > 0 && large && R > BENCH_SLOWRUNS ? BENCH_SLOWRUNS : R;
-            rc = time_estimator(e, m, exact_n, &o, thr[c], Rc, bo->budget, min_runs, row);
+            rc = time_estimator(&list[k], m, exact_n, &o, thr[c], Rc, bo->budget, min_runs, row);
             if (c == 0)
                 prev_ns[k] = row->med;
             print_row(row);
@@ -759,7 +789,7 @@ static int bench_table1(const char *exp_path, const char *out_path, int R)
         mesh_free(m);
         return rc;
     }
-    fprintf(of.fp, "# Table 1 timing (Langer, Belyaev, Seidel 2007): %s, %zu vertices, 1 thread, "
+    fprintf(of.fp, "# Table 1 timing (Langer, Belyaev, Seidel 2007): %s, %zu vertices, 1 thread, CPU time, "
                    "median of %d runs; paper: 1.8 GHz Intel Xeon\n", x.name, m->nv, R);
     fprintf(of.fp, "estimator\tnormals\tvertices\tseconds_median\tseconds_min\tseconds_max\tpaper_seconds\t"
                    "paper_over_ours\n");
@@ -772,7 +802,7 @@ static int bench_table1(const char *exp_path, const char *out_path, int R)
         est_out nout = {0}, o;
         if (sp->e->needs_normal && sp->normal) {
             if ((rc = est_out_alloc_n(sp->normal->kind, 1, m->nv, &nout)) != 0 ||
-                (rc = sp->normal->compute(m, NULL, sp->npar, &nout)) != 0)
+                (rc = est_run_into(sp->normal, sp->npar, m, NULL, &nout, NULL)) != 0)
                 break;
             n = nout.n;
         }
@@ -782,9 +812,9 @@ static int bench_table1(const char *exp_path, const char *out_path, int R)
         }
         double t[BENCH_MAXREP], med, lo, hi;
         for (int r = 0; r < R && !rc; r++) {
-            double t0 = hx_now();
-            rc = sp->e->compute(m, sp->e->needs_normal ? n : NULL, sp->par, &o);
-            t[r] = hx_now() - t0;
+            est_timing tm;
+            rc = est_run_into(sp->e, sp->par, m, n, &o, &tm);
+            t[r] = tm.cpu;  /* one thread: its CPU time */
         }
         est_out_free(&o);
         est_out_free(&nout);
@@ -999,7 +1029,8 @@ static int usage(const char *msg)
         fprintf(stderr, "bench: %s\n", msg);
     fprintf(stderr, "usage: bench [-o TABLE] [--table1 EXP] [--table1-out FILE] [--sizes N,N,...]\n"
                     "             [--repeats R] [--repeats-small R] [--repeats-large R] [--budget S]\n"
-                    "             [--skip-slow NS] [--only NAME,...] [--threads T] [--sampler NAME]\n"
+                    "             [--skip-slow NS] [--only NAME,...] [--specs SPEC,...] [--threads T]\n"
+                    "             [--sampler NAME]\n"
                     "             [--sampler-sizes N,N,...] [--no-samplers]\n"
                     "       bench --summary TABLE\n");
     return 2;
@@ -1033,6 +1064,27 @@ static int parse_sizes(const char *s, bench_opts *bo)
     return bo->nsize == 0;
 }
 
+/* --specs: estimators with parameters, exact normals (no @source), names short
+ * enough for a row (bench_row.name).                                           */
+static int bench_specs(const char *list, bench_opts *bo)
+{
+    bo->nspec = 0;
+    if (!*list)
+        return HX_OK;
+    if (est_spec_list("bench: --specs", list, "exact", bo->specs, NULL, BENCH_MAXSPEC, &bo->nspec))
+        return HX_EINVAL;
+    for (int s = 0; s < bo->nspec; s++) {
+        const est_spec *sp = &bo->specs[s];
+        if (sp->normal)
+            HX_ERROR(HX_EINVAL, "bench: --specs: %s: the bench gives every estimator the exact normal; "
+                     "drop '@%s'", sp->label, sp->source);
+        if (strlen(sp->name) >= sizeof rows[0].name)
+            HX_ERROR(HX_EINVAL, "bench: --specs: '%s' is longer than %zu characters", sp->name,
+                     sizeof rows[0].name - 1);
+    }
+    return HX_OK;
+}
+
 int main(int argc, char **argv)
 {
     static const struct option opts[] = {{"output", required_argument, 0, 'o'},
@@ -1046,6 +1098,7 @@ int main(int argc, char **argv)
                                          {"budget", required_argument, 0, 'b'},
                                          {"skip-slow", required_argument, 0, 'k'},
                                          {"only", required_argument, 0, 'y'},
+                                         {"specs", required_argument, 0, 'E'},
                                          {"threads", required_argument, 0, 'T'},
                                          {"summary", required_argument, 0, 'm'},
                                          {"sampler", required_argument, 0, 'P'},
@@ -1061,6 +1114,8 @@ int main(int argc, char **argv)
     bo.ssize[0] = 1e5;
     bo.ssize[1] = 1e6;
     bo.threads_all = all_threads();
+    if (bench_specs(BENCH_SPECS, &bo))
+        return 1;
     const char *output = "-", *t1 = NULL, *t1out = "results/bench-table1.tsv", *sum = NULL;
     int t1rep = 21, c;
     hx_gsl_install();
@@ -1080,6 +1135,10 @@ int main(int argc, char **argv)
         case 'b': if (num_double("bench: --budget", optarg, 1e-3, 1e6, &bo.budget)) return 2; break;
         case 'k': if (num_double("bench: --skip-slow", optarg, 0.0, 1e9, &bo.skip_slow)) return 2; break;
         case 'y': snprintf(bo.only, sizeof bo.only, "%s", optarg); break;
+        case 'E':
+            if (bench_specs(optarg, &bo))
+                return 2;
+            break;
         case 'T': if (opt_int("--threads", optarg, 1, 4096, &bo.threads_all)) return 2; break;
         case 'm': sum = optarg; break;
         case 'P':

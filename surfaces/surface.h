@@ -24,11 +24,9 @@
 
 #define SURF_MAXPAR 4
 
-typedef struct {
-    double x[3], n[3];
-    double H, K, k1, k2;
-    double d1[3], d2[3];
-} surf_point;
+/* surf_point (x, n, H, K, k1, k2, d1, d2) lives in harness/estbase.h, shared with
+ * the fitting kernels. */
+#include "../harness/estbase.h"
 
 struct mesh_s;
 
