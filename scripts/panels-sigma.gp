@@ -1,7 +1,12 @@
-# panels-sigma.gp: panels.gp with the noise's sigma (column 23) on the x axis:
-# error against noise at fixed h.  Same usage as panels.gp.
-xcolumn = 23
-xname = "sigma (noise standard deviation / h^noise_power)"
-A1 = ARG1; A2 = ARG2; A3 = ARG3; A4 = ARG4; A5 = ARGC >= 5 ? ARG5 : ""
-scriptdir = system("dirname " . ARG0)
-load scriptdir . "/panels.gp"
+# panels-sigma.gp: the "panels-sigma" layout of a study's figure (study key plot = panels-sigma).
+# The figure is drawn by "harness plot TABLE --layout panels-sigma" (harness/cmd_plot.c:
+# styles, ranges, reference lines, legend, non-finite counts; PNG and PDF), the
+# same path for make reproduce (the Makefile's figure_cmd) and for a user's table.
+# This file stays as the rule's prerequisite and as a by-hand entry point:
+# Usage: gnuplot -c scripts/panels-sigma.gp TABLE OUT.png [OUT.pdf ignored: next to OUT.png] ["TITLE"]
+harness = system("command -v harness >/dev/null && echo harness || echo bin/harness")
+title = ARGC >= 4 ? ARG4 : ARG1
+# (a title must not contain a single quote here; harness plot itself takes any title)
+q(s) = "'" . s . "'"
+status = system(harness . " plot " . q(ARG1) . " --layout panels-sigma --title " . q(title) . " -o " . q(ARG2) . "; echo $?")
+if (int(status) != 0) { exit status 1 }
