@@ -33,7 +33,16 @@ void hx_error(const char *file, int line, int code, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap); /* args may point into hx_last */
     va_end(ap);
-    memcpy(hx_last, buf, sizeof buf);
+    /* One line whatever the arguments hold: control bytes of quoted input (a
+     * newline in a value, an escape sequence) are written as \xNN.             */
+    size_t o = 0;
+    for (const unsigned char *p = (const unsigned char *) buf; *p && o + 5 < sizeof hx_last; p++) {
+        if (*p < 0x20 || *p == 0x7f)
+            o += (size_t) snprintf(hx_last + o, sizeof hx_last - o, "\\x%02x", *p);
+        else
+            hx_last[o++] = (char) *p;
+    }
+    hx_last[o] = '\0';
     if (!hx_quiet)
         fprintf(stderr, "harness: %s\n", hx_last);
 }

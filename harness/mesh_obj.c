@@ -115,6 +115,18 @@ static int obj_ref(obj_ctx *c, const char *t, long *idx)
     if (code == MIO_RANGE)
         HX_ERROR(HX_EINVAL, "%s: face %zu: vertex reference '%.30s' is out of range (indices are "
                  "at most %d in magnitude)", LOC(c->line), c->nf, t, INT_MAX);
+    /* The texture and normal references are not used, but must be integers (or
+     * empty, as in "1//3"): "1/x" and "1/2/3/4" are refused, not skipped.        */
+    const char *rest = t + n;
+    for (int k = 0; *rest; k++) {
+        size_t m = strcspn(rest + 1, "/");
+        long ignored;
+        if (k == 2 || (m > 0 && (m >= sizeof part || (memcpy(part, rest + 1, m), part[m] = '\0',
+                                                      mio_int(part, -(long) INT_MAX, INT_MAX, &ignored)))))
+            HX_ERROR(HX_EINVAL, "%s: face %zu: '%.30s' is not a vertex reference v[/vt[/vn]]", LOC(c->line),
+                     c->nf, t);
+        rest += 1 + m;
+    }
     if (r == 0)
         HX_ERROR(HX_EINVAL, "%s: face %zu uses vertex 0; OBJ indices start at 1", LOC(c->line), c->nf);
     if (r < 0 && -r > (long) c->nv)

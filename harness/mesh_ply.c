@@ -559,6 +559,13 @@ static unsigned char *put_f64(unsigned char *p, double v)
     return put_le(p, bits, 8);
 }
 
+static unsigned char *put_f32(unsigned char *p, float v)
+{
+    uint32_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    return put_le(p, bits, 4);
+}
+
 static unsigned char to_uchar(double v)
 {
     if (!(v > 0.0))
@@ -581,6 +588,8 @@ static void put_ascii_body(FILE *fp, const mesh *m, const meshio_vprop *props, i
             double v = prop_at(props + k, i);
             if (props[k].type == MESHIO_UCHAR)
                 fprintf(fp, " %d", (int) to_uchar(v));
+            else if (props[k].type == MESHIO_FLOAT)
+                fprintf(fp, " %.9g", (double) (float) v);
             else
                 fprintf(fp, " %.17g", v);
         }
@@ -603,6 +612,8 @@ static int put_binary_body(FILE *fp, const mesh *m, const meshio_vprop *props, i
             double v = prop_at(props + k, i);
             if (props[k].type == MESHIO_UCHAR)
                 *p++ = to_uchar(v);
+            else if (props[k].type == MESHIO_FLOAT)
+                p = put_f32(p, (float) v);
             else
                 p = put_f64(p, v);
         }
@@ -634,7 +645,7 @@ int meshio_put_ply(FILE *fp, const char *name, const mesh *m, const meshio_vprop
             ascii ? "ascii" : "binary_little_endian");
     fprintf(fp, "element vertex %zu\nproperty double x\nproperty double y\nproperty double z\n", m->nv);
     for (int k = 0; k < nprops; k++)
-        fprintf(fp, "property %s %s\n", props[k].type == MESHIO_UCHAR ? "uchar" : "double",
+        fprintf(fp, "property %s %s\n", props[k].type == MESHIO_UCHAR ? "uchar" : props[k].type == MESHIO_FLOAT ? "float" : "double",
                 props[k].name);
     fprintf(fp, "element face %zu\nproperty list uchar int vertex_indices\nend_header\n", m->nf);
     if (ascii) {

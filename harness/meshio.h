@@ -58,12 +58,13 @@
 
 #include <stdio.h>
 
-enum { MESHIO_DOUBLE = 0, MESHIO_UCHAR = 1 };
+enum { MESHIO_DOUBLE = 0, MESHIO_UCHAR = 1, MESHIO_FLOAT = 2 };
 
 /* One per-vertex PLY property: the value of vertex i is data[i * stride + offset]
  * (stride 0 means 1).  type MESHIO_DOUBLE writes "property double NAME";
  * MESHIO_UCHAR writes "property uchar NAME" with the value rounded and clamped
- * to 0..255 (NaN gives 0), for flags.  Names are single tokens (no white space);
+ * to 0..255 (NaN gives 0), for flags; MESHIO_FLOAT writes "property float NAME"
+ * (the value rounded to float; MeshLab's "quality").  Names are single tokens (no white space);
  * MeshLab reads normals named nx ny nz.                                        */
 typedef struct {
     const char *name;

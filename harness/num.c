@@ -60,10 +60,34 @@ int num_double_q(const char *text, double lo, double hi, double *v)
     return 0;
 }
 
+const char *num_shown(const char *text, char *buf, size_t cap)
+{
+    size_t len = 0;
+    if (!text)
+        text = "";
+    for (const unsigned char *c = (const unsigned char *) text; *c; c++) {
+        char one[8];
+        if (*c >= 0x20 && *c < 0x7f)
+            snprintf(one, sizeof one, "%c", *c);
+        else
+            snprintf(one, sizeof one, "\\x%02X", *c);
+        size_t n = strlen(one);
+        if (len + n + 4 > cap) {
+            snprintf(buf + len, cap - len, "...");
+            return buf;
+        }
+        memcpy(buf + len, one, n + 1);
+        len += n;
+    }
+    buf[len] = '\0';
+    return buf;
+}
+
 int num_long(const char *what, const char *text, long lo, long hi, long *v)
 {
+    char sh[160];
     if (num_long_q(text, lo, hi, v))
-        HX_ERROR(HX_EINVAL, "%s: '%s' is not an integer in [%ld, %ld]", what, text ? text : "", lo, hi);
+        HX_ERROR(HX_EINVAL, "%s: '%s' is not an integer in [%ld, %ld]", what, num_shown(text, sh, sizeof sh), lo, hi);
     return HX_OK;
 }
 
@@ -85,7 +109,8 @@ int num_double(const char *what, const char *text, double lo, double hi, double 
     if (num_double_q(text, lo, hi, v)) {
         char r[96];
         range_text(r, sizeof r, lo, hi);
-        HX_ERROR(HX_EINVAL, "%s: '%s' is not a finite number %s", what, text ? text : "", r);
+        char sh[160];
+        HX_ERROR(HX_EINVAL, "%s: '%s' is not a finite number %s", what, num_shown(text, sh, sizeof sh), r);
     }
     return HX_OK;
 }
@@ -93,9 +118,10 @@ int num_double(const char *what, const char *text, double lo, double hi, double 
 int num_seed(const char *what, const char *text, unsigned long *seed)
 {
     long s;
+    char sh[160];
     if (num_long_q(text, 1, (long) NUM_SEED_MAX, &s))
         HX_ERROR(HX_EINVAL, "%s: seed '%s' is not valid; seeds are integers in [1, %lu] "
-                 "(0 is GSL's alias of 4357)", what, text ? text : "", NUM_SEED_MAX);
+                 "(0 is GSL's alias of 4357)", what, num_shown(text, sh, sizeof sh), NUM_SEED_MAX);
     *seed = (unsigned long) s;
     return HX_OK;
 }
@@ -103,13 +129,15 @@ int num_seed(const char *what, const char *text, unsigned long *seed)
 int num_pair(const char *what, const char *text, long lo, long hi, long *a, long *b)
 {
     const char *x = text ? strchr(text, 'x') : NULL;
-    char first[32];
+    char first[32], sh[160];
     size_t n = x ? (size_t) (x - text) : 0;
     if (!x || n == 0 || n >= sizeof first)
-        HX_ERROR(HX_EINVAL, "%s: '%s' is not AxB with integers in [%ld, %ld]", what, text ? text : "", lo, hi);
+        HX_ERROR(HX_EINVAL, "%s: '%s' is not AxB with integers in [%ld, %ld]", what, num_shown(text, sh, sizeof sh),
+                 lo, hi);
     memcpy(first, text, n);
     first[n] = '\0';
     if (num_long_q(first, lo, hi, a) || num_long_q(x + 1, lo, hi, b))
-        HX_ERROR(HX_EINVAL, "%s: '%s' is not AxB with integers in [%ld, %ld]", what, text, lo, hi);
+        HX_ERROR(HX_EINVAL, "%s: '%s' is not AxB with integers in [%ld, %ld]", what, num_shown(text, sh, sizeof sh),
+                 lo, hi);
     return HX_OK;
 }

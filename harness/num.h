@@ -14,6 +14,8 @@
 #ifndef NUM_H
 #define NUM_H
 
+#include <stddef.h>
+
 /* A decimal integer in [lo, hi] (no sign for lo >= 0 beyond an optional '+'). */
 int num_long(const char *what, const char *text, long lo, long hi, long *v);
 /* A finite real in [lo, hi] (hi may be HUGE_VAL, lo -HUGE_VAL); a non-zero value
@@ -22,6 +24,11 @@ int num_double(const char *what, const char *text, double lo, double hi, double 
 /* The same, silent: 0 on success, 1 when text is not such a number. */
 int num_long_q(const char *text, long lo, long hi, long *v);
 int num_double_q(const char *text, double lo, double hi, double *v);
+
+/* text as shown inside quotes in a message: at most cap - 1 bytes, control and
+ * non-ASCII bytes written as \xNN, cut with "..." when longer, so that a value
+ * holding a newline still gives a one-line message.  Returns buf.               */
+const char *num_shown(const char *text, char *buf, size_t cap);
 
 /* A generator seed: an integer in [1, 2^32 - 1].  Seed 0 is refused because GSL's
  * mt19937 maps it to its default 4357, so seeds 0 and 4357 would be one stream.  */

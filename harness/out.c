@@ -66,6 +66,24 @@ static char host[128];
 static long kill_after = -1, lines_out;
 static int kill_sig = SIGTERM, kill_at;   /* kill_at: 1 commit, 2 rename */
 
+/* Test hook HX_TEST_FAULT=SITE[:N]: the N-th call (every call without N) of one
+ * system call site fails with EIO, so that tests reach the error paths a healthy
+ * file system never takes.  Sites: alloc (the stream's memory), fsync (of a
+ * temporary), close, journal (creating the commit journal), journal_write,
+ * journal_sync, rename, fsync_dir.                                              */
+static char fault_site[16];
+static long fault_nth, fault_calls;
+
+static int fault(const char *site)
+{
+    if (!fault_site[0] || strcmp(site, fault_site) != 0)
+        return 0;
+    if (++fault_calls != fault_nth && fault_nth != 0)
+        return 0;
+    errno = EIO;
+    return 1;
+}
+
 static void on_signal(int sig)
 {
     int saved = errno;
@@ -116,6 +134,15 @@ static void read_hooks(void)
     kill_at = !at ? 0 : strcmp(at, "commit") == 0 ? 1 : strcmp(at, "rename") == 0 ? 2 : 0;
     kill_sig = !sg ? SIGTERM : strcmp(sg, "INT") == 0 ? SIGINT : strcmp(sg, "HUP") == 0 ? SIGHUP
              : strcmp(sg, "KILL") == 0 ? SIGKILL : SIGTERM;
+    const char *f = getenv("HX_TEST_FAULT");
+    const char *colon = f ? strchr(f, ':') : NULL;
+    size_t fl = !f ? 0 : colon ? (size_t) (colon - f) : strlen(f);
+    fault_site[0] = '\0';
+    fault_nth = fault_calls = 0;
+    if (fl > 0 && fl < sizeof fault_site && (!colon || num_long_q(colon + 1, 1, 1000, &fault_nth) == 0)) {
+        memcpy(fault_site, f, fl);
+        fault_site[fl] = '\0';
+    }
 }
 
 static void out_init(void)
@@ -215,8 +242,13 @@ static ssize_t ck_write(void *c, const char *buf, size_t n)
 static int ck_close(void *c)
 {
     out_ck *k = c;
-    if (k->own && close(k->fd) != 0 && !k->err)
-        k->err = errno;
+    if (k->own) {
+        int bad = close(k->fd) != 0;
+        if (fault("close"))
+            bad = 1;
+        if (bad && !k->err)
+            k->err = errno;
+    }
     k->fd = -1;
     return k->err ? -1 : 0;
 }
@@ -224,7 +256,7 @@ static int ck_close(void *c)
 /* A stream over fd; NULL (fd closed when own) when out of memory. */
 static FILE *ck_open(int fd, int own, int line_buffered, out_ck **ckp)
 {
-    out_ck *k = calloc(1, sizeof *k);
+    out_ck *k = fault("alloc") ? NULL : calloc(1, sizeof *k);
     cookie_io_functions_t io = {NULL, ck_write, NULL, ck_close};
     FILE *fp = k ? fopencookie(k, "w", io) : NULL;
     if (!fp) {
@@ -303,7 +335,7 @@ static int fsync_dir(const char *dir)
     int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd < 0)
         return errno;
-    int e = fsync(fd) != 0 ? errno : 0;
+    int e = fault("fsync_dir") || fsync(fd) != 0 ? errno : 0;
     close(fd);
     return e == EINVAL || e == ENOTSUP || e == EROFS ? 0 : e;
 }
@@ -516,7 +548,7 @@ static int finish_stream(out_file *o)
     int e = 0;
     if (fflush(o->fp) != 0 || ferror(o->fp))
         e = k->err ? k->err : EIO;
-    if (!e && o->kind == OUT_TEMP && fsync(k->fd) != 0)
+    if (!e && o->kind == OUT_TEMP && (fault("fsync") || fsync(k->fd) != 0))
         e = errno;
     if (fclose(o->fp) != 0 && !e)
         e = k->err ? k->err : EIO;
@@ -542,7 +574,7 @@ static int write_journal(out_file *const *os, int n, const out_file *first, char
     char dir[OUT_PATH_MAX];
     const char *base;
     snprintf(jp, cap, "%s.commit.%s.%ld", first->target, host, (long) getpid());
-    int fd = open(jp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    int fd = fault("journal") ? -1 : open(jp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0)
         return errno;
     int e = 0;
@@ -551,10 +583,10 @@ static int write_journal(out_file *const *os, int n, const out_file *first, char
             continue;
         char line[2 * OUT_PATH_MAX + 100];
         int len = snprintf(line, sizeof line, "%s\t%s\n", os[i]->target, os[i]->tmp);
-        if (write(fd, line, (size_t) len) != len)
+        if (fault("journal_write") || write(fd, line, (size_t) len) != len)
             e = errno ? errno : EIO;
     }
-    if (!e && fsync(fd) != 0)
+    if (!e && (fault("journal_sync") || fsync(fd) != 0))
         e = errno;
     if (close(fd) != 0 && !e)
         e = errno;
@@ -575,7 +607,7 @@ static int rename_all(out_file *const *os, int n)
         out_file *o = os[i];
         if (!o || o->kind != OUT_TEMP)
             continue;
-        if (rc == HX_OK && rename(o->tmp, o->target) != 0) {
+        if (rc == HX_OK && (fault("rename") || rename(o->tmp, o->target) != 0)) {
             int e = errno;
             HX_REPORT(HX_EIO, "cannot replace %s: %s (renaming %s)%s%s", o->path, strerror(e),
                       o->tmp, done ? "; already replaced: " : "", renamed);

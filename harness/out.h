@@ -35,7 +35,12 @@
  *                           outputs are line-buffered while it is set)
  *   HX_TEST_KILL_AT=commit  raise it after every temporary is synced, before the
  *                  rename   first rename / after the first rename of a group
- *   HX_TEST_KILL_SIGNAL=TERM|INT|HUP|KILL   which signal (default TERM)          */
+ *   HX_TEST_KILL_SIGNAL=TERM|INT|HUP|KILL   which signal (default TERM)
+ *   HX_TEST_FAULT=SITE[:N]  the N-th call (every call without :N) of one system
+ *                           call site fails with EIO: alloc, fsync, close,
+ *                           journal, journal_write, journal_sync, rename,
+ *                           fsync_dir (read at every out_open;
+ *                           for the error paths of test_out.c)                   */
 #ifndef OUT_H
 #define OUT_H
 

@@ -64,7 +64,9 @@ int hx_param_parse(const char *owner, const hx_param *p, const char *text, doubl
     if (bad) {
         char valid[256];
         hx_param_valid(p, valid, sizeof valid);
-        HX_ERROR(HX_EINVAL, "%s: %s = '%s' is not valid; valid: %s", owner, p->name, text, valid);
+        char sh[160];
+        HX_ERROR(HX_EINVAL, "%s: %s = '%s' is not valid; valid: %s", owner, p->name, num_shown(text, sh, sizeof sh),
+                 valid);
     }
     return HX_OK;
 }
@@ -78,10 +80,11 @@ int hx_param_apply(const char *owner, const hx_param *ps, int n, const char *spe
         HX_ERROR(HX_EINVAL, "%s: parameter list longer than %zu characters", owner, sizeof buf - 1);
     snprintf(buf, sizeof buf, "%s", spec);
     int seen[64] = {0};
+    char sh[160];
     for (char *save = NULL, *t = strtok_r(buf, " \t,", &save); t; t = strtok_r(NULL, " \t,", &save)) {
         char *eq = strchr(t, '=');
         if (!eq || eq == t)
-            HX_ERROR(HX_EINVAL, "%s: '%s' is not name=value", owner, t);
+            HX_ERROR(HX_EINVAL, "%s: '%s' is not name=value", owner, num_shown(t, sh, sizeof sh));
         *eq = '\0';
         int k = hx_param_index(ps, n, t);
         if (k < 0) {
@@ -89,10 +92,11 @@ int hx_param_apply(const char *owner, const hx_param *ps, int n, const char *spe
             size_t len = 0;
             for (int j = 0; j < n && len + 1 < sizeof list; j++)
                 len += (size_t) snprintf(list + len, sizeof list - len, "%s%s", j ? " " : "", ps[j].name);
-            HX_ERROR(HX_EINVAL, "%s: unknown parameter '%s'; valid: %s", owner, t, n ? list : "none");
+            HX_ERROR(HX_EINVAL, "%s: unknown parameter '%s'; valid: %s", owner, num_shown(t, sh, sizeof sh),
+                     n ? list : "none");
         }
         if (k < 64 && seen[k]++)
-            HX_ERROR(HX_EINVAL, "%s: parameter '%s' given twice", owner, t);
+            HX_ERROR(HX_EINVAL, "%s: parameter '%s' given twice", owner, num_shown(t, sh, sizeof sh));
         if (hx_param_parse(owner, &ps[k], eq + 1, &vals[k]))
             return HX_EINVAL;
     }

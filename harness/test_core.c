@@ -314,8 +314,23 @@ static void test_study(void)
     fclose(fp);
 }
 
+/* Every message is one line: control bytes in quoted input come out as \xNN, also
+ * through the estimator spec parser (a name with a newline).                   */
+static void test_one_line(void)
+{
+    int q = hx_set_quiet(1);
+    hx_error(__FILE__, __LINE__, HX_EINVAL, "value '%s'", "a\nb\tc\x1b");
+    CHECK(strcmp(hx_last_error(), "value 'a\\x0ab\\x09c\\x1b'") == 0);
+    est_spec sp[2];
+    int n;
+    CHECK(est_spec_list("t", "jet\n", NULL, sp, NULL, 2, &n) == HX_EINVAL);
+    CHECK(!strchr(hx_last_error(), '\n'));
+    hx_set_quiet(q);
+}
+
 void test_core(void)
 {
+    test_one_line();
     test_rings();
     test_samp();
     test_metrics();

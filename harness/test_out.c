@@ -409,6 +409,345 @@ static void test_signals(void)
     remove(b);
 }
 
+/* The error paths a healthy file system never takes, through HX_TEST_FAULT (out.h),
+ * and the limits: every failure one line naming the file and the reason, nothing
+ * replaced (or, for a directory sync after the renames, said to be replaced), no
+ * temporary and no journal left.                                                */
+static int fault_commit(const char *site, const char *a, const char *b, int group)
+{
+    out_file o, p;
+    setenv("HX_TEST_FAULT", site, 1);
+    int rc = out_open(&o, a);
+    if (rc == HX_OK && group)
+        rc = out_open(&p, b);
+    unsetenv("HX_TEST_FAULT");
+    if (rc)
+        return -1;
+    fputs("new\n", o.fp);
+    if (group)
+        fputs("new 2\n", p.fp);
+    out_file *g[2] = {&o, &p};
+    return out_commit_all(g, group ? 2 : 1);
+}
+
+static void test_faults(void)
+{
+    char a[512], b[512], c[512];
+    tp(a, "f1.txt");
+    tp(b, "f2.txt");
+    put(a, "old\n");
+    put(b, "old 2\n");
+    const char *eio = strerror(EIO);
+
+    /* Memory for the stream: a temporary, a device, standard output. */
+    out_file o;
+    setenv("HX_TEST_FAULT", "alloc", 1);
+    CHECK(out_open(&o, a) == HX_ENOMEM && strstr(hx_last_error(), "out of memory opening") &&
+          strstr(hx_last_error(), a));
+    CHECK(out_open(&o, "/dev/null") == HX_ENOMEM && strstr(hx_last_error(), "/dev/null"));
+    CHECK(out_open(&o, "-") == HX_ENOMEM && strstr(hx_last_error(), "standard output"));
+    unsetenv("HX_TEST_FAULT");
+    CHECK(count_named(".tmp.") == 0);
+
+    /* fsync or close of a temporary: nothing replaced, alone or in a group. */
+    static const char *const early[] = {"fsync", "close"};
+    for (int k = 0; k < 2; k++)
+        for (int group = 0; group < 2; group++) {
+            CHECK(fault_commit(early[k], a, b, group) == HX_EIO);
+            CHECK(strstr(hx_last_error(), "cannot write") && strstr(hx_last_error(), a) &&
+                  strstr(hx_last_error(), eio) && strstr(hx_last_error(), "no output was replaced"));
+            CHECK(holds(a, "old\n") && holds(b, "old 2\n"));
+            CHECK(count_named(".tmp.") == 0 && count_named(".commit.") == 0);
+        }
+    /* The commit journal cannot be created, or its directory not synced. */
+    static const char *const journal[] = {"journal", "fsync_dir:1", "journal_write", "journal_sync"};
+    for (int k = 0; k < 4; k++) {
+        CHECK(fault_commit(journal[k], a, b, 1) == HX_EIO);
+        CHECK(strstr(hx_last_error(), "writing the commit journal") && strstr(hx_last_error(), eio) &&
+              strstr(hx_last_error(), "no output was replaced"));
+        CHECK(holds(a, "old\n") && holds(b, "old 2\n"));
+        CHECK(count_named(".tmp.") == 0 && count_named(".commit.") == 0);
+    }
+    /* The first rename fails: nothing replaced.  The second: the first is named. */
+    CHECK(fault_commit("rename", a, b, 0) == HX_EIO);
+    CHECK(strstr(hx_last_error(), "cannot replace") && strstr(hx_last_error(), a) && !strstr(hx_last_error(), "already"));
+    CHECK(holds(a, "old\n") && count_named(".tmp.") == 0);
+    CHECK(fault_commit("rename:2", a, b, 1) == HX_EIO);
+    CHECK(strstr(hx_last_error(), "cannot replace") && strstr(hx_last_error(), b) &&
+          strstr(hx_last_error(), "already replaced: ") && strstr(hx_last_error(), a));
+    CHECK(holds(a, "new\n") && holds(b, "old 2\n"));
+    CHECK(count_named(".tmp.") == 0 && count_named(".commit.") == 0);
+    put(a, "old\n");
+    /* The directory sync after the renames: replaced, but said not to be durable. */
+    CHECK(fault_commit("fsync_dir", a, b, 0) == HX_EIO);
+    CHECK(strstr(hx_last_error(), "cannot sync directory") && strstr(hx_last_error(), "was replaced but may not survive"));
+    CHECK(holds(a, "new\n") && count_named(".tmp.") == 0);
+    put(a, "old\n");
+    /* Two outputs in one directory: synced once (the second sync would fail). */
+    CHECK(fault_commit("fsync_dir:3", a, b, 1) == HX_OK);
+    CHECK(holds(a, "new\n") && holds(b, "new 2\n"));
+    /* A malformed hook is ignored. */
+    CHECK(fault_commit("rename:x", a, b, 0) == HX_OK);
+    CHECK(fault_commit("averyveryverylongsite", a, b, 0) == HX_OK);
+    CHECK(fault_commit(":3", a, b, 0) == HX_OK);
+    CHECK(count_named(".tmp.") == 0 && count_named(".commit.") == 0);
+
+    /* Limits: 32 outputs at once, an empty name, a path too long, a link loop. */
+    static out_file many[33];
+    int opened = 0;
+    for (int i = 0; i < 33; i++) {
+        char n[64];
+        snprintf(n, sizeof n, "many%d.txt", i);
+        if (out_open(&many[i], tp(c, n)) == HX_OK)
+            opened++;
+        else
+            CHECK(i == 32 && strstr(hx_last_error(), "more than 32 outputs open at once") &&
+                  strstr(hx_last_error(), "many32.txt"));
+    }
+    CHECK(opened == 32);
+    for (int i = 0; i < 33; i++)
+        out_abort(&many[i]);
+    CHECK(count_named(".tmp.") == 0 && count_named("many") == 0);
+    CHECK(out_open(&o, "") == HX_EINVAL && strstr(hx_last_error(), "empty file name"));
+    static char longp[OUT_PATH_MAX + 10];
+    memset(longp, 'a', sizeof longp - 1);
+    CHECK(out_open(&o, longp) == HX_EIO && strstr(hx_last_error(), "path too long"));
+    /* Shorter than the limit, but the absolute directory makes it too long. */
+    memset(longp, 'a', OUT_PATH_MAX - 10);
+    longp[OUT_PATH_MAX - 10] = '\0';
+    CHECK(out_open(&o, longp) == HX_EIO && strncmp(hx_last_error(), "cannot write aaaa", 17) == 0);
+    char l1[512], l2[512];
+    tp(l1, "loop1");
+    tp(l2, "loop2");
+    HX_ASSERT(symlink("loop2", l1) == 0 && symlink("loop1", l2) == 0);
+    CHECK(out_open(&o, l1) == HX_EIO && strstr(hx_last_error(), l1) && strstr(hx_last_error(), strerror(ELOOP)));
+    CHECK(!out_same_file(l1, l2));
+    remove(l1);
+    remove(l2);
+    /* A link with a relative target in another directory, and one with an absolute one. */
+    char sub[512], ln[512], abs_target[600];
+    tp(sub, "sub");
+    HX_ASSERT(mkdir(sub, 0755) == 0);
+    tp(ln, "sub/rel.link");
+    HX_ASSERT(symlink("../f1.txt", ln) == 0);
+    CHECK(out_open(&o, ln) == HX_OK);
+    fputs("via rel\n", o.fp);
+    CHECK(out_commit(&o) == HX_OK && holds(a, "via rel\n"));
+    remove(ln);
+    snprintf(abs_target, sizeof abs_target, "%s", a);
+    HX_ASSERT(symlink(abs_target, ln) == 0);
+    CHECK(out_same_file(ln, a) && !out_same_file(ln, b));
+    remove(ln);
+    CHECK(rmdir(sub) == 0);
+    /* One path existing, the other not: never the same file. */
+    tp(c, "absent.txt");
+    CHECK(!out_same_file(a, c) && !out_same_file(c, a));
+    CHECK(out_refuse_input("eval", "-o", "/dev/null", "--mesh", "/dev/null") == HX_OK);
+    CHECK(out_refuse_input("eval", "-o", "-", "--mesh", a) == HX_OK);
+    /* A file at the root's level: the directory "/" is kept as it is. */
+    CHECK(out_same_file("/hx-no-such-file", "//hx-no-such-file"));
+    remove(a);
+    remove(b);
+}
+
+/* Children whose signal is ignored (as under nohup): the hooks raise it, nothing
+ * happens, the commit completes and the child exits normally.                    */
+static void child_ignored_hooks(void)
+{
+    char a[512];
+    out_file o;
+    signal(SIGTERM, SIG_IGN);
+    setenv("HX_TEST_KILL_AFTER", "2", 1);
+    setenv("HX_TEST_KILL_AT", "commit", 1);
+    if (out_open(&o, tp(a, "ign.txt")))
+        exit(3);
+    for (int i = 0; i < 5; i++)
+        fprintf(o.fp, "row %d\n", i);
+    fputs("no newline", o.fp);
+    exit(out_commit(&o) == HX_OK ? 0 : 4);
+}
+
+/* A child that exits with five outputs open: one line naming four and "...". */
+static void child_exit_many(void)
+{
+    char a[512];
+    out_file o[5];
+    hx_set_quiet(0);
+    int fd = open(tp(a, "exit.err"), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0)
+        exit(3);
+    dup2(fd, 2);
+    close(fd);
+    for (int i = 0; i < 5; i++) {
+        char n[32];
+        snprintf(n, sizeof n, "ex%d.txt", i);
+        if (out_open(&o[i], tp(a, n)))
+            exit(3);
+        fputs("partial\n", o[i].fp);
+    }
+    exit(1);
+}
+
+static void test_more(void)
+{
+    char a[512], b[512], c[700];
+    const char *host = host_name();
+    out_file o, p;
+    tp(a, "m1.txt");
+    tp(b, "m2.txt");
+
+    /* Hooks parsed but not firing; every signal name. */
+    static const char *const sigs[] = {"INT", "HUP", "KILL", "BOGUS"};
+    for (int k = 0; k < 4; k++) {
+        setenv("HX_TEST_KILL_SIGNAL", sigs[k], 1);
+        setenv("HX_TEST_KILL_AT", "never", 1);
+        setenv("HX_TEST_KILL_AFTER", "x", 1);
+        CHECK(out_open(&o, a) == HX_OK);
+        fputs("a\nb\n", o.fp);
+        CHECK(out_commit(&o) == HX_OK && holds(a, "a\nb\n"));
+    }
+    unsetenv("HX_TEST_KILL_SIGNAL");
+    unsetenv("HX_TEST_KILL_AT");
+    unsetenv("HX_TEST_KILL_AFTER");
+
+    int st = in_child(child_ignored_hooks);
+    CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    CHECK(holds(tp(c, "ign.txt"), "row 0\nrow 1\nrow 2\nrow 3\nrow 4\nno newline"));
+    remove(c);
+    st = in_child(child_exit_many);
+    CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 1);
+    FILE *fp = fopen(tp(c, "exit.err"), "r");
+    char line[2048] = "";
+    if (fp) {
+        if (!fgets(line, sizeof line, fp))
+            line[0] = '\0';
+        fclose(fp);
+    }
+    CHECK(strstr(line, "the process exited before") && strstr(line, "ex0.txt") && strstr(line, ", ...") &&
+          strstr(line, "temporaries were removed"));
+    CHECK(count_named(".tmp.") == 0 && count_named("ex") == 1);
+    remove(c);
+
+    /* Names the sweep must leave alone: not a PID, no PID, PID too large, our own
+     * PID; a journal line without a tab; a journal whose outputs were all replaced
+     * (no warning); a journal that cannot be read (a directory). */
+    long dead = dead_pid();
+    static const char *const keep_fmt[] = {"k1.txt.tmp.%s.12a", "k2.txt.tmp.%s.", "k3.txt.tmp.%s.99999999999",
+                                           "k4.txt.tmp.%s.0", "k5.txt.tmp.%s.1-2"};
+    for (int k = 0; k < 5; k++) {
+        char n[256];
+        snprintf(n, sizeof n, keep_fmt[k], host);
+        put(tp(c, n), "keep");
+    }
+    snprintf(c, sizeof c, "%s/x.%s.%ld", tdir, host, dead);
+    put(c, "no separator");
+    snprintf(c, sizeof c, "%s.tmp.%s.%ld", a, host, (long) getpid());
+    put(c, "our own PID: a stale one of a reused PID");
+    snprintf(c, sizeof c, "%s.commit.%s.%ld", a, host, dead);
+    char jt[2000];
+    snprintf(jt, sizeof jt, "no tab here\n%s\t%s.tmp.%s.%ld\n", a, a, host, dead);
+    put(c, jt);
+    hx_set_quiet(1);
+    HX_REPORT(HX_EINVAL, "marker");
+    CHECK(out_open(&o, a) == HX_OK);
+    CHECK(strcmp(hx_last_error(), "marker") == 0);   /* no warning: nothing mixed */
+    CHECK(count_named(".commit.") == 0 && count_named("k1.txt.tmp") == 1 && count_named("k2.txt.tmp") == 1 &&
+          count_named("k3.txt.tmp") == 1 && count_named("k4.txt.tmp") == 1 && count_named("k5.txt.tmp") == 1 &&
+          count_named("x.") == 1);
+    fputs("fresh\n", o.fp);
+    CHECK(out_commit(&o) == HX_OK && holds(a, "fresh\n"));
+    snprintf(c, sizeof c, "%s.commit.%s.%ld", a, host, dead);
+    HX_ASSERT(mkdir(c, 0755) == 0);
+    out_sweep(a);
+    CHECK(rmdir(c) == 0 || count_named(".commit.") == 0);
+    DIR *d = opendir(tdir);
+    for (struct dirent *e; d && (e = readdir(d));)
+        if (strstr(e->d_name, ".tmp.") || strncmp(e->d_name, "x.", 2) == 0)
+            remove(tp(c, e->d_name));
+    if (d)
+        closedir(d);
+    static char lp[OUT_PATH_MAX + 10];
+    memset(lp, 'b', sizeof lp - 1);
+    out_sweep(lp);                    /* too long: nothing to do */
+    CHECK(!out_same_file(lp, lp));
+
+    /* A directory as output; a relative path and a relative link in the current
+     * directory; a shown path longer than the registry keeps; NULL and closed
+     * entries in a group; ten outputs in two directories. */
+    CHECK(out_open(&o, tdir) == HX_EIO && strstr(hx_last_error(), strerror(EISDIR)));
+    char cwd[512];
+    HX_ASSERT(getcwd(cwd, sizeof cwd));
+    HX_ASSERT(chdir(tdir) == 0);
+    HX_ASSERT(symlink("m1.txt", "rel.link") == 0);
+    CHECK(out_open(&o, "rel.link") == HX_OK);
+    fputs("rel\n", o.fp);
+    CHECK(out_commit(&o) == HX_OK && holds(a, "rel\n"));
+    remove("rel.link");
+    HX_ASSERT(chdir(cwd) == 0);
+    size_t len = (size_t) snprintf(c, sizeof c, "%s", tdir);
+    while (len < 600)
+        len += (size_t) snprintf(c + len, sizeof c - len, "/.");
+    snprintf(c + len, sizeof c - len, "/m2.txt");
+    CHECK(out_open(&o, c) == HX_OK);
+    fputs("long\n", o.fp);
+    out_file *g3[3] = {NULL, &o, NULL};
+    CHECK(out_commit_all(g3, 3) == HX_OK && holds(b, "long\n"));
+    CHECK(out_commit_all(g3, 3) == HX_OK);     /* already committed: skipped */
+    out_abort(NULL);
+    out_abort(&o);
+    char sub[512];
+    tp(sub, "d2");
+    HX_ASSERT(mkdir(sub, 0755) == 0);
+    static out_file ten[10];
+    out_file *gt[11];
+    for (int i = 0; i < 10; i++) {
+        char n[64];
+        snprintf(n, sizeof n, "%sten%d.txt", i % 2 ? "d2/" : "", i);
+        CHECK(out_open(&ten[i], tp(c, n)) == HX_OK);
+        fprintf(ten[i].fp, "%d\n", i);
+        gt[i] = &ten[i];
+    }
+    gt[10] = NULL;
+    CHECK(out_commit_all(gt, 11) == HX_OK);
+    CHECK(holds(tp(c, "ten0.txt"), "0\n") && holds(tp(c, "d2/ten9.txt"), "9\n"));
+    for (int i = 0; i < 10; i++) {
+        char n[64];
+        snprintf(n, sizeof n, "%sten%d.txt", i % 2 ? "d2/" : "", i);
+        remove(tp(c, n));
+    }
+    CHECK(rmdir(sub) == 0);
+    /* A failing group with a NULL entry; a close fault after a write error. */
+    CHECK(out_open(&o, a) == HX_OK && out_open(&p, "/dev/full") == HX_OK);
+    for (int i = 0; i < 20000; i++)
+        fputs("row\n", p.fp);
+    out_file *gf[3] = {&o, NULL, &p};
+    setenv("HX_TEST_FAULT", "close", 1);
+    out_file q;
+    CHECK(out_open(&q, b) == HX_OK);   /* reads the hook */
+    unsetenv("HX_TEST_FAULT");
+    out_abort(&q);
+    CHECK(out_commit_all(gf, 3) == HX_EIO && strstr(hx_last_error(), "no output was replaced"));
+    CHECK(holds(a, "rel\n") && count_named(".tmp.") == 0);
+
+    /* Another owner's file (only as root): owner and mode kept. */
+    if (geteuid() == 0) {
+        HX_ASSERT(chown(a, 65534, 65534) == 0 && chmod(a, 0604) == 0);
+        CHECK(out_open(&o, a) == HX_OK);
+        fputs("owned\n", o.fp);
+        CHECK(out_commit(&o) == HX_OK && holds(a, "owned\n"));
+        struct stat sa;
+        CHECK(stat(a, &sa) == 0 && sa.st_uid == 65534 && sa.st_gid == 65534 && (sa.st_mode & 07777) == 0604);
+    }
+    /* Same-file corner cases. */
+    CHECK(!out_same_file(a, "-") && !out_same_file(a, "/dev/null") && !out_same_file("/dev/null", a));
+    CHECK(out_refuse_input("eval", "-o", "/dev/null", "--mesh", a) == HX_OK);
+    CHECK(out_refuse_input("eval", "-o", a, "--mesh", b) == HX_OK);
+    CHECK(out_refuse_input("eval", "-o", tp(c, "absent"), "--mesh", a) == HX_OK);
+    CHECK(out_refuse_input("eval", "-o", a, "--mesh", tp(c, "absent")) == HX_OK);
+    remove(a);
+    remove(b);
+}
+
 void test_out(void)
 {
     snprintf(tdir, sizeof tdir, "/tmp/hx-out-XXXXXX");
@@ -422,6 +761,8 @@ void test_out(void)
     test_same_file();
     test_sweep();
     test_signals();
+    test_faults();
+    test_more();
     hx_set_quiet(quiet);
     DIR *d = opendir(tdir);
     char p[512];

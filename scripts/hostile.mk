@@ -9,7 +9,8 @@
 #                   libgomp's thread creation failure, the input size cap.  Each case
 #                   checks the exit status, a one-line message naming the file / line
 #                   / option / value, every previous output byte-identical and no
-#                   temporary left.  Last line "N passed, N failed"; about a minute.
+#                   temporary left.  Last line "N passed, N failed"; one to three
+#                   minutes (249 cases).
 #                   HOSTILE_ONLY=word runs the cases whose name contains word,
 #                   HOSTILE_VERBOSE=1 lists the passing ones too.
 

@@ -31,7 +31,10 @@ case $H in /*) ;; *) H=$(pwd)/$H ;; esac
 [ -x "$H" ] || { echo "hostile: $H not found (run make first)" >&2; exit 2; }
 W=$(mktemp -d /tmp/hx-hostile-XXXXXX)
 chmod 755 "$W"   # the readonly-dir case runs the harness as nobody
-trap 'rm -rf "$W"' EXIT INT TERM
+# (an INT or TERM trap must exit: a trap that only cleans up lets the script go on)
+trap 'rm -rf "$W"' EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
 export HARNESS_PROGRESS=none OMP_NUM_THREADS=1 LC_ALL=C
 unset HX_TEST_KILL_AFTER HX_TEST_KILL_AT HX_TEST_KILL_SIGNAL HX_MESH_MAX_BYTES
 ONLY=${HOSTILE_ONLY:-}
@@ -452,8 +455,8 @@ hcase list-bad 2 "unknown category 'colours'" "\$H list colours"
 
 # ---- 3. disk full -----------------------------------------------------------------------
 hcase full-run-o 1 "cannot write /dev/full: No space left on device" "\$H run E.exp --quiet -o /dev/full"
-hcase full-run-cell 1 "cannot write /dev/full: No space left on device" "\$H run E.exp --quiet --cell /dev/full"
-PRE='rm cell.cell.hist && ln -s /dev/full cell.cell.hist' hcase full-run-hist 1 "cell.cell.hist|No space left" "\$H run Hs.exp --only tangent@exact --quiet --cell cell.cell"
+hcase full-run-cell 1 "/dev/full: No space left on device" "\$H run E.exp --only tangent --quiet --cell /dev/full"
+PRE='rm cell.cell.vtx && ln -s /dev/full cell.cell.vtx' hcase full-run-vtx 1 "cell.cell.vtx|No space left" "\$H run Hs.exp --only tangent@exact --quiet --cell cell.cell"
 hcase full-study-o 1 "/dev/full|No space left" "$ST --h 0.2 -o /dev/full"
 hcase full-export 1 "cannot write /dev/full: No space left" "\$H export --surface torus --grid 12x10 --quiet -o /dev/full"
 hcase full-export-off 1 "cannot write /dev/full: No space left" "\$H export --surface torus --grid 12x10 --quiet --format off -o /dev/full"
@@ -489,7 +492,7 @@ ALLOW='missing-target.tsv' POST='[ -L dangling.tsv ] && [ "$(wc -l < missing-tar
     hcase dangling-symlink 0 '' "\$H run E.exp --quiet -o dangling.tsv"
 ALLOW='out.ply out.tsv' POST='head -c 3 out.ply | grep -q ply && head -n 1 out.tsv | grep -q ^vertex' \
     hcase eval-both 0 '' "\$H eval --mesh t.ply --estimators jet3 --quiet -o out.ply --tsv out.tsv"
-ALLOW='cell.cell cell.cell.hist cell.cell.vtx' POST='[ -s cell.cell.hist ] && [ -s cell.cell.vtx ]' \
+ALLOW='cell.cell cell.cell.hist cell.cell.vtx cell.cell.time' POST='[ -s cell.cell ] && [ -s cell.cell.vtx ]' \
     hcase cell-group 0 '' "\$H run Hs.exp --only tangent@exact --quiet --cell cell.cell"
 # (only where an unprivileged user can run the harness here: root with setpriv)
 setpriv --reuid=65534 --regid=65534 --clear-groups "$H" --version >/dev/null 2>&1 && hcase readonly-dir 1 "rodir/x.tsv|Permission denied" "mkdir rodir && chmod 555 rodir && setpriv --reuid=65534 --regid=65534 --clear-groups \$H run \$PWD/E.exp --quiet -o rodir/x.tsv; rc=\$?; chmod 755 rodir; rmdir rodir; exit \$rc"

@@ -11,7 +11,10 @@
  * non-manifold vertices, boundaries, slivers) exercise the estimators too.
  * FUZZ_SKIP="name,name" in the environment leaves those estimators out (to keep
  * fuzzing past a known, reported problem).
- * Built and run by "make fuzz" (scripts/cli.mk); seeds in corpus/mesh/.          */
+ * Built and run by "make fuzz" (scripts/cli.mk); seeds in corpus/mesh/.
+ * fuzz_ply.c, fuzz_off.c and fuzz_obj.c include this file with FUZZ_FORMAT set
+ * (0, 1, 2): one reader per target, the whole input is the file, seeds in
+ * corpus/ply/, corpus/off/, corpus/obj/ ("make fuzz-long", scripts/fuzz-long.mk). */
 #include "../../estimators/estimator.h"
 #include "../../harness/hx.h"
 #include "../../harness/meshio.h"
@@ -47,13 +50,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             snprintf(path[k], sizeof path[k], "/tmp/fuzz_mesh_%ld.%s", (long) getpid(), ext[k]);
         init = 1;
     }
+#ifdef FUZZ_FORMAT
+    /* One format per target (fuzz_ply.c, fuzz_off.c, fuzz_obj.c): the whole input
+     * is the file.                                                                  */
+    const char *p = path[FUZZ_FORMAT];
+#else
     if (size < 1)
         return 0;
     const char *p = path[data[0] % 3];
+    data++;
+    size--;
+#endif
     FILE *fp = fopen(p, "wb");
     if (!fp)
         return 0;
-    fwrite(data + 1, 1, size - 1, fp);
+    fwrite(data, 1, size, fp);
     fclose(fp);
 
     static const char *const names[3] = {"nx", "ny", "nz"};
