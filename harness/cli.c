@@ -6,6 +6,7 @@
 #include "cli.h"
 
 #include "cmds.h"
+#include "figure.h"
 #include "hx.h"
 #include "out.h"
 #include "num.h"
@@ -230,8 +231,9 @@ static const char run_help[] =
     "  --only SPEC    run one estimator of the study, as written in the file\n"
     "  --mesh-cache DIR  keep meshes of the costly (random) samplers in DIR, so the\n"
     "                 cells of one study sample each mesh once (make reproduce uses it)\n"
-    "  --cell FILE    write the rows to FILE, plus FILE.hist (histograms) and FILE.vtx\n"
-    "                 (vertex dump) when the study asks for them (the make data flow)\n"
+    "  --cell FILE    write the per-vertex store of one estimator (--only) to FILE\n"
+    "                 and its timings to FILE.time (the make data flow: 'harness\n"
+    "                 table' makes the rows, 'harness dump' the vertex dump)\n"
     "  -o FILE        write the rows to FILE\n"
     "  --threads N    OpenMP threads, overriding the key threads (0 = all cores)\n"
     "  --quiet        no progress report\n"
@@ -240,40 +242,41 @@ static const char run_help[] =
     "HARNESS_PROGRESS=bar|lines|none in the environment chooses.\n";
 
 /* Run x with the progress report chosen by quiet and stderr. */
-static int study_with_progress(const run_exp *x, const char *only, const run_sinks *sk, int quiet)
+static int study_with_progress(const run_exp *x, const char *only, const run_sinks *sk,
+                               const run_cell_sinks *ck, int quiet)
 {
     progress p;
     run_monitor mon = progress_start(&p, progress_auto(quiet, stderr), stderr, x, only);
-    int rc = run_study_mon(x, only, sk, &mon);
+    int rc = ck ? run_cell_mon(x, only, ck, &mon) : run_study_mon(x, only, sk, &mon);
     progress_finish(&p);
     return rc;
 }
 
-/* Run x into target and, for a cell, CELL.hist (histograms) and CELL.vtx (vertex
- * dump) when the study asks for them: committed together (out_commit_all), so a
- * failure anywhere replaces none of them.                                        */
+/* Run x into target: for a cell, its per-vertex store (store.h) with CELL.time
+ * (timings; the vertex dump is "harness dump" from the store); otherwise the
+ * rows.  Committed together (out_commit_all), so a failure anywhere replaces none
+ * of them.                                                                       */
 static int run_to_outputs(const run_exp *x, const char *only, const char *target, const char *cell,
                           int quiet)
 {
-    out_file o, oh, ov;
-    out_file *all[3] = {&o, &oh, &ov};
+    out_file o, oh;
+    out_file *all[2] = {&o, &oh};
     memset(&oh, 0, sizeof oh);
-    memset(&ov, 0, sizeof ov);
-    int with_hist = x->hist_bins > 0 && cell, with_vtx = cell && only && run_is_dump(x, only);
-    char hp[OUT_PATH_MAX + 8], vp[OUT_PATH_MAX + 8];
-    snprintf(hp, sizeof hp, "%s.hist", cell ? cell : "");
-    snprintf(vp, sizeof vp, "%s.vtx", cell ? cell : "");
-    if (out_open(&o, target) || (with_hist && out_open(&oh, hp)) || (with_vtx && out_open(&ov, vp))) {
-        out_abort_all(all, 3);
+    int with_time = cell != NULL;
+    char hp[OUT_PATH_MAX + 8];
+    snprintf(hp, sizeof hp, "%s.time", cell ? cell : "");
+    if (out_open(&o, target) || (with_time && out_open(&oh, hp))) {
+        out_abort_all(all, 2);
         return HX_EIO;
     }
-    run_sinks sk = {o.fp, with_hist ? oh.fp : NULL, with_vtx ? ov.fp : NULL};
-    int rc = study_with_progress(x, only, &sk, quiet);
+    run_sinks sk = {o.fp, NULL, NULL};
+    run_cell_sinks ck = {o.fp, with_time ? oh.fp : NULL, target};
+    int rc = study_with_progress(x, only, cell ? NULL : &sk, cell ? &ck : NULL, quiet);
     if (rc) {
-        out_abort_all(all, 3);
+        out_abort_all(all, 2);
         return rc;
     }
-    return out_commit_all(all, 3);
+    return out_commit_all(all, 2);
 }
 
 static int cmd_run(int argc, char **argv)
@@ -332,7 +335,7 @@ static const char study_help[] =
     "                     [--noise normal|tangent|iso --sigma LIST [--noise-power LIST]]\n"
     "                     [--normals exact|NAME]\n"
     "                     [--quantities LIST] [--params \"name=value ...\"] [-o FILE]\n"
-    "                     [--threads N] [--quiet]\n"
+    "                     [--threads N] [--quiet] [--plot FIG.png]\n"
     "Run an ad hoc study without writing an experiment file: every surface x rho x\n"
     "size x seed is sampled and every estimator runs on it.  The rows (TSV, columns as\n"
     "in harness/run.h) go to FILE (default stdout), written atomically; the fitted\n"
@@ -356,6 +359,7 @@ static const char study_help[] =
     "  --params       shape parameters of a single surface, e.g. \"R=2 r=1\" (torus)\n"
     "  --threads N    OpenMP threads (0 = all cores; default OpenMP's default)\n"
     "  --quiet        no progress report and no orders on stderr\n"
+    "  --plot FIG.png also draw the rows as 'harness plot' does: FIG.png and FIG.pdf\n"
     "Progress as for 'harness run' (a bar on a terminal, else one line per mesh).\n"
     "Example:\n"
     "  harness study --surface expgraph --estimators tangent,cotan_mixed \\\n"
@@ -417,8 +421,8 @@ static void study_error(const study_text *t)
 }
 
 /* Copy the rows in tmp to the output path (atomically) and, unless quiet, print
- * the fitted orders to stderr.                                                    */
-static int study_output(FILE *tmp, out_file *o, const char *label, int quiet)
+ * the fitted orders to stderr; with plot, draw the rows into plot (.png and .pdf). */
+static int study_output(FILE *tmp, out_file *o, const char *label, const char *plot, int quiet)
 {
     char buf[1 << 15];
     size_t n;
@@ -436,13 +440,21 @@ static int study_output(FILE *tmp, out_file *o, const char *label, int quiet)
         rewind(tmp);
         run_orders_fp(tmp, label, stderr);
     }
+    /* --plot: the figure of the rows just written, as 'harness plot' draws it. */
+    if (plot) {
+        rewind(tmp);
+        plot_opts po = {0};
+        po.title = label;
+        if (plot_table_fp(tmp, label, plot, &po))
+            return HX_EIO;
+    }
     return HX_OK;
 }
 
 /* Run an ad hoc study; rows go to a temporary first: the output is written
  * (atomically) only after the whole study succeeded, and the orders are read back
  * from it.                                                                       */
-static int study_run_write(const run_exp *x, const char *output, int quiet)
+static int study_run_write(const run_exp *x, const char *output, const char *plot, int quiet)
 {
     out_file o;
     if (out_open(&o, output))
@@ -454,7 +466,7 @@ static int study_run_write(const run_exp *x, const char *output, int quiet)
         return 1;
     }
     run_sinks sk = {tmp, NULL, NULL};
-    int rc = study_with_progress(x, NULL, &sk, quiet);
+    int rc = study_with_progress(x, NULL, &sk, NULL, quiet);
     if (!rc && (fflush(tmp) != 0 || ferror(tmp))) {
         HX_REPORT(HX_EIO, "study: write error on a temporary file: %s", strerror(errno));
         rc = HX_EIO;
@@ -462,7 +474,7 @@ static int study_run_write(const run_exp *x, const char *output, int quiet)
     if (rc)
         out_abort(&o);
     else
-        rc = study_output(tmp, &o, strcmp(output, "-") == 0 ? "study" : output, quiet);
+        rc = study_output(tmp, &o, strcmp(output, "-") == 0 ? "study" : output, plot, quiet);
     fclose(tmp);
     return rc ? 1 : 0;
 }
@@ -494,7 +506,7 @@ static int sampler_lines(study_text *t, const char *spec)
 static int cmd_study(int argc, char **argv)
 {
     enum { O_SURF = 1000, O_EST, O_H, O_GRID, O_RHO, O_SEEDS, O_NORMALS, O_DIAG, O_QUANT, O_PARAMS,
-           O_SAMPLER, O_NOISE, O_SIGMA, O_POWER, O_THREADS };
+           O_SAMPLER, O_NOISE, O_SIGMA, O_POWER, O_THREADS, O_PLOT };
     static const struct option opts[] = {
         {"surface", required_argument, 0, O_SURF},     {"estimators", required_argument, 0, O_EST},
         {"h", required_argument, 0, O_H},              {"grid", required_argument, 0, O_GRID},
@@ -505,9 +517,10 @@ static int cmd_study(int argc, char **argv)
         {"sigma", required_argument, 0, O_SIGMA},      {"noise-power", required_argument, 0, O_POWER},
         {"threads", required_argument, 0, O_THREADS},  {"output", required_argument, 0, 'o'},
         {"quiet", no_argument, 0, 'q'},                {"help", no_argument, 0, 'x'},
+        {"plot", required_argument, 0, O_PLOT},
         {0, 0, 0, 0}};
     const char *val[O_THREADS - O_SURF + 1] = {0};
-    const char *output = "-";
+    const char *output = "-", *plot = NULL;
     int quiet = 0, c;
     getopt_reset();
     while ((c = getopt_long(argc, argv, ":o:q", opts, NULL)) != -1) {
@@ -520,6 +533,7 @@ static int cmd_study(int argc, char **argv)
         switch (c) {
         case 'o': output = optarg; break;
         case 'q': quiet = 1; break;
+        case O_PLOT: plot = optarg; break;
         case 'x': fputs(study_help, stdout); return 0;
         default: return option_error("study", c, argv);
         }
@@ -575,16 +589,28 @@ static int cmd_study(int argc, char **argv)
         apply_threads(&x, threads);
 #undef V
 
-    return study_run_write(&x, output, quiet);
+    /* --plot FIG.png: checked before anything runs (a .png path, not the table). */
+    if (plot) {
+        char pdf[4096];
+        if (fig_pdf_path("study", plot, pdf, sizeof pdf))
+            return 1;
+        if (out_same_file(output, plot) || out_same_file(output, pdf)) {
+            HX_REPORT(HX_EINVAL, "study: -o %s and --plot %s name the same file", output, plot);
+            return 1;
+        }
+    }
+    return study_run_write(&x, output, plot, quiet);
 }
 
 /* ---- table, orders -------------------------------------------------------------- */
 
 static const char table_help[] =
     "usage: harness table --study EXP -o TABLE.tsv CELL...\n"
-    "Build a study's table from its cells (written by 'harness run --cell').  With\n"
+    "Build a study's table from its cells (the per-vertex stores 'harness run --cell'\n"
+    "writes), over the vertices of the study's key measure.  With\n"
     "layout summary the long rows also go to TABLE-long.tsv; with layout histogram\n"
-    "the table is the histogram and the rows go to TABLE-stats.tsv.  Written\n"
+    "the table is the histogram and the rows go to TABLE-stats.tsv; with the key\n"
+    "angle_bins the error against minimum angle goes to TABLE-angle.tsv.  Written\n"
     "atomically.\n";
 
 static int cmd_table(int argc, char **argv)
@@ -609,30 +635,33 @@ static int cmd_table(int argc, char **argv)
     run_exp x;
     if (run_parse(study, &x))
         return 1;
-    char side_path[1100];
+    char side_path[1100], angle_path[1100];
     size_t len = strlen(output);
     int has_ext = len > 4 && strcmp(output + len - 4, ".tsv") == 0;
     snprintf(side_path, sizeof side_path, "%.*s-%s.tsv", (int) (has_ext ? len - 4 : len), output,
              x.layout == RUN_LAYOUT_SUMMARY ? "long" : "stats");
-    out_file o, os;
-    out_file *all[2] = {&o, &os};
-    int with_side = x.layout != RUN_LAYOUT_LONG;
+    snprintf(angle_path, sizeof angle_path, "%.*s-angle.tsv", (int) (has_ext ? len - 4 : len), output);
+    out_file o, os, oa;
+    out_file *all[3] = {&o, &os, &oa};
+    int with_side = x.layout != RUN_LAYOUT_LONG, with_angle = x.angle_bins > 0;
     memset(&os, 0, sizeof os);
+    memset(&oa, 0, sizeof oa);
     for (int i = optind - 1; i < argc; i++) {   /* the study file, then the cells */
         const char *in = i < optind ? study : argv[i];
         if (out_refuse_input("table", "-o", output, i < optind ? "--study" : "the cell", in) ||
-            (with_side && out_refuse_input("table", "the side table", side_path, "the input", in)))
+            (with_side && out_refuse_input("table", "the side table", side_path, "the input", in)) ||
+            (with_angle && out_refuse_input("table", "the angle table", angle_path, "the input", in)))
             return 1;
     }
-    if (out_open(&o, output) || (with_side && out_open(&os, side_path))) {
-        out_abort_all(all, 2);
+    if (out_open(&o, output) || (with_side && out_open(&os, side_path)) || (with_angle && out_open(&oa, angle_path))) {
+        out_abort_all(all, 3);
         return 1;
     }
-    if (run_table(&x, argc - optind, argv + optind, o.fp, with_side ? os.fp : NULL)) {
-        out_abort_all(all, 2);
+    if (run_table(&x, argc - optind, argv + optind, o.fp, with_side ? os.fp : NULL, with_angle ? oa.fp : NULL)) {
+        out_abort_all(all, 3);
         return 1;
     }
-    return out_commit_all(all, 2) ? 1 : 0;
+    return out_commit_all(all, 3) ? 1 : 0;
 }
 
 static const char orders_help[] =
@@ -680,6 +709,11 @@ static const struct {
     {"eval", cmd_eval, "--mesh FILE --estimators E -o OUT.ply", "estimators on a PLY/OFF/OBJ mesh"},
     {"describe", cmd_describe, "[NAME]", "documentation of an estimator or surface (docs/)"},
     {"plan", cmd_plan, "[-o FRAGMENT] EXP...", "make's plan of studies: cells, prerequisites, key stamps"},
+    {"worst", cmd_worst, "CELL [-k K] [--quantity Q] [--mesh N]", "a cell's worst vertices and their mesh quality"},
+    {"dump", cmd_dump, "CELL [--mesh N] -o DUMP.vtx", "a cell's vertex dump for 'picture', from its store"},
+    {"plot", cmd_plot, "TABLE [--stat S] [--x COL] -o FIG.png", "figure (PNG and PDF) of a result table"},
+    {"picture", cmd_picture, "MESH.ply --color PROP -o FIG.png", "a mesh coloured by a vertex value"},
+    {"report", cmd_report, "[--templates DIR] [--results DIR] [-o FILE]", "fill the report templates from the tables"},
     {"help", cmd_help, "[COMMAND]", "this text, or a command's options"},
     {NULL, NULL, NULL, NULL}};
 

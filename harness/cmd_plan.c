@@ -9,7 +9,8 @@
  *   PLAN_EXPS += STUDY           and the lists PLAN_CELLS PLAN_TABLES PLAN_SIDES
  *                                PLAN_FIGURES PLAN_MESHFIGS PLAN_LONGTABS
  *                                PLAN_DUMPCELLS PLAN_STAMPS of all studies
- *   STUDY.exp STUDY.cells STUDY.table STUDY.side (layout summary: TABLE-long.tsv,
+ *   STUDY.exp STUDY.cells STUDY.table STUDY.angle (key angle_bins: TABLE-angle.tsv,
+ *   else empty) STUDY.side (layout summary: TABLE-long.tsv,
  *   histogram: TABLE-stats.tsv) STUDY.longtab (the table of long rows, for
  *   "harness orders") STUDY.plot STUDY.figure STUDY.title (shell-quoted)
  *   STUDY.dump STUDY.dumpcell STUDY.meshfig STUDY.meshtitle STUDY.stamps
@@ -20,10 +21,12 @@
  *         $(B)/harness/samplers/SAMPLER.o ...  $(NUMERIC_CORE) | $(BIN)/harness
  *             $(cell_cmd)
  * (NORMAL when the normal source is an estimator; NUMERIC_CORE, cell_cmd,
- * table_cmd, figure_cmd, meshfig_cmd and GP_LIB are the Makefile's); the table
- * (grouped with its side table) on the cells and DIR/cells/STUDY/table.stamp; the
+ * table_cmd, figure_cmd, dump_cmd, meshfig_cmd and GP_LIB are the Makefile's); the table
+ * (grouped with its side and angle tables) on the cells and
+ * DIR/cells/STUDY/table.stamp; the
  * figure on the table, scripts/PLOT.gp, $(GP_LIB) and DIR/cells/STUDY/figure.stamp;
- * the mesh figure on the dump cell, scripts/meshcolor.gp and figure.stamp.
+ * the dump (STEM.cell.vtx, dump_cmd) on the dump cell; the mesh figure on the
+ * dump, scripts/meshcolor.gp and figure.stamp.
  *
  * Stamps (unless --no-stamps): small text files, each rewritten only when its
  * content changes, so its modification time moves only then and make reruns
@@ -35,11 +38,16 @@
  *                 surfaces with every shape parameter (params), the samplers with
  *                 every parameter (the sampler keys: diagonal, aspect, ...), the
  *                 sizes (h or grid), rho, seeds, noise, sigma, noise_power,
- *                 quantities, umbilic, histogram, whether this spec is the dump,
- *                 and the cells' column header (run_header, table.c).  Not title,
- *                 plot, layout, threads or the other specs.
- *   table.stamp   layout and the list of specs (a removed spec rebuilds the table)
- *   figure.stamp  plot and title
+ *                 quantities, umbilic, histogram (estimates are stored only for
+ *                 it) and the store format version (store.h).  Not title,
+ *                 plot, layout, measure, angle_bins, dump, threads or the other
+ *                 specs: a cell is a per-vertex store, and those are computed
+ *                 from it.
+ *   table.stamp   layout, measure, histogram, angle_bins, the list of specs (a
+ *                 removed spec rebuilds the table) and the tables' column header
+ *                 (run_header, table.c)
+ *   figure.stamp  plot, title and dump (the vertex dump is "harness dump" of
+ *                 the dump spec's cell: DIR/cells/STUDY/STEM.cell.vtx)
  * A key of the parser's table that this file does not know yet (added after it)
  * goes into every stamp of its study as written, so it can only rerun too much.
  *
@@ -61,6 +69,7 @@
 #include "hx.h"
 #include "out.h"
 #include "run.h"
+#include "store.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -244,7 +253,8 @@ static int write_if_changed(const char *path, const char *text, size_t len, int 
 static const char *const known_keys[] = {
     "surface", "params",      "sampler", "h",          "grid",    "rho",        "noise",
     "sigma",   "noise_power", "seeds",   "estimators", "normals", "quantities", "umbilic",
-    "threads", "histogram",   "dump",    "layout",     "plot",    "title",      NULL};
+    "threads", "histogram",   "dump",    "layout",     "plot",    "title",      "measure",
+    "angle_bins", NULL};
 
 static int known_key(const char *k)
 {
@@ -357,7 +367,7 @@ static void cell_stamp(const run_exp *x, int i, const char *cell, const char *ra
             fprintf(fp, " %s", run_quantity_name(q));
     fmt_num(x->umbilic, b, sizeof b);
     fprintf(fp, "\n%-11s = %s\n", "umbilic", b);
-    if (x->hist_bins) {
+    if (x->hist_bins) {   /* estimates are stored for histograms */
         char lo[40], hi[40];
         fmt_num(x->hist_lo, lo, sizeof lo);
         fmt_num(x->hist_hi, hi, sizeof hi);
@@ -365,10 +375,7 @@ static void cell_stamp(const run_exp *x, int i, const char *cell, const char *ra
     } else {
         fprintf(fp, "%-11s = none\n", "histogram");
     }
-    fprintf(fp, "%-11s = %s\n", "dump", run_is_dump(x, x->spec_text[i]) ? "yes" : "no");
-    fprintf(fp, "%-11s = ", "columns");
-    for (const char *h = run_header; *h; h++)
-        fputc(*h == '\t' ? ' ' : *h, fp);
+    fprintf(fp, "%-11s = %u", "store", STORE_VERSION);
     fprintf(fp, "\n%s", raw);
 }
 
@@ -430,9 +437,25 @@ static void fill_table(FILE *fp, const void *arg, const char *raw)
     const run_exp *x = arg;
     static const char *const layouts[] = {"long", "summary", "histogram"};
     fprintf(fp, "# table stamp of %s (harness plan): the table is rebuilt when this changes.\n", x->path);
-    fprintf(fp, "layout = %s\nspecs  =", layouts[x->layout]);
+    fprintf(fp, "layout = %s\nmeasure = %s\nspecs  =", layouts[x->layout], run_measure_name(x->measure));
     for (int i = 0; i < x->nspec; i++)
         fprintf(fp, " %s", x->spec_text[i]);
+    char b[40];
+    if (x->hist_bins) {
+        char lo[40], hi[40];
+        fmt_num(x->hist_lo, lo, sizeof lo);
+        fmt_num(x->hist_hi, hi, sizeof hi);
+        fprintf(fp, "\nhistogram = %s %s %d", lo, hi, x->hist_bins);
+    }
+    if (x->angle_bins) {
+        char lo[40];
+        fmt_num(x->angle_lo, lo, sizeof lo);
+        fmt_num(x->angle_hi, b, sizeof b);
+        fprintf(fp, "\nangle_bins = %s %s %d", lo, b, x->angle_bins);
+    }
+    fprintf(fp, "\ncolumns = ");
+    for (const char *h = run_header; *h; h++)
+        fputc(*h == '\t' ? ' ' : *h, fp);
     fprintf(fp, "\n%s", raw);
 }
 
@@ -440,16 +463,18 @@ static void fill_figure(FILE *fp, const void *arg, const char *raw)
 {
     const run_exp *x = arg;
     fprintf(fp, "# figure stamp of %s (harness plan): the figures are redrawn when this changes.\n", x->path);
-    fprintf(fp, "plot  = %s\ntitle = %s\n%s", x->plot, x->title, raw);
+    fprintf(fp, "plot  = %s\ntitle = %s\ndump  = %s\n%s", x->plot, x->title, x->dump, raw);
 }
 
 static int plan_study(plan_ctx *pc, const run_exp *x, FILE *mk)
 {
     const char *S = x->name, *R = pc->results;
     char dir[OUT_PATH_MAX], path[OUT_PATH_MAX], cell[OUT_PATH_MAX], table[OUT_PATH_MAX], sidet[OUT_PATH_MAX];
+    char anglet[OUT_PATH_MAX];
     static const char *const side[] = {"", "-long", "-stats"};
     if (pathf(dir, sizeof dir, "%s/cells/%s", R, S) || pathf(table, sizeof table, "%s/%s.tsv", R, S) ||
-        pathf(sidet, sizeof sidet, "%s/%s%s.tsv", R, S, side[x->layout]))
+        pathf(sidet, sizeof sidet, "%s/%s%s.tsv", R, S, side[x->layout]) ||
+        pathf(anglet, sizeof anglet, "%s/%s-angle.tsv", R, S))
         return HX_EINVAL;
     if (pc->stamps && mkdir_p(dir))
         return HX_EIO;
@@ -487,6 +512,7 @@ static int plan_study(plan_ctx *pc, const run_exp *x, FILE *mk)
     }
     fprintf(mk, "\n%s.table := %s\n%s.side := %s\n%s.longtab := %s\n", S, table, S, x->layout ? sidet : "", S,
             x->layout ? sidet : table);
+    fprintf(mk, "%s.angle := %s\n", S, x->angle_bins ? anglet : "");
     fprintf(mk, "%s.plot := %s\n%s.figure :=", S, x->plot, S);
     if (x->plot[0])
         fprintf(mk, " %s/%s.png", R, S);
@@ -511,10 +537,10 @@ static int plan_study(plan_ctx *pc, const run_exp *x, FILE *mk)
         fprintf(mk, " %s/%s.key", dir, stems[i]);
     fprintf(mk, " %s/table.stamp %s/figure.stamp\n", dir, dir);
     fprintf(mk,
-            "PLAN_CELLS += $(%s.cells)\nPLAN_TABLES += $(%s.table)\nPLAN_SIDES += $(%s.side)\n"
+            "PLAN_CELLS += $(%s.cells)\nPLAN_TABLES += $(%s.table)\nPLAN_SIDES += $(%s.side) $(%s.angle)\n"
             "PLAN_LONGTABS += $(%s.longtab)\nPLAN_FIGURES += $(%s.figure)\nPLAN_MESHFIGS += $(%s.meshfig)\n"
             "PLAN_DUMPCELLS += $(%s.dumpcell)\nPLAN_STAMPS += $(%s.stamps)\n",
-            S, S, S, S, S, S, S, S);
+            S, S, S, S, S, S, S, S, S);
 
     /* The cells. */
     int rc = HX_OK;
@@ -544,19 +570,22 @@ static int plan_study(plan_ctx *pc, const run_exp *x, FILE *mk)
 
     /* Table (grouped with its side table), figure, mesh figure. */
     if (!rc) {
+        fprintf(mk, "%s", table);
         if (x->layout)
-            fprintf(mk, "%s %s &:", table, sidet);
-        else
-            fprintf(mk, "%s:", table);
+            fprintf(mk, " %s", sidet);
+        if (x->angle_bins)
+            fprintf(mk, " %s", anglet);
+        fprintf(mk, "%s", x->layout || x->angle_bins ? " &:" : ":");
         fprintf(mk, " $(%s.cells) %s/table.stamp | $(BIN)/harness\n\t$(call table_cmd,%s)\n", S, dir, S);
         if (x->plot[0])
             fprintf(mk, "%s/%s.png: %s scripts/%s.gp $(GP_LIB) %s/figure.stamp\n\t$(call figure_cmd,%s)\n", R,
                     S, table, x->plot, dir, S);
         if (dump >= 0)
-            fprintf(
-                mk,
-                "%s/%s-mesh.png: %s/%s.cell scripts/meshcolor.gp %s/figure.stamp\n\t$(call meshfig_cmd,%s)\n",
-                R, S, dir, stems[dump], dir, S);
+            fprintf(mk,
+                    "%s/%s.cell.vtx: %s/%s.cell %s/figure.stamp | $(BIN)/harness\n\t$(call dump_cmd,%s)\n"
+                    "%s/%s-mesh.png: %s/%s.cell.vtx scripts/meshcolor.gp %s/figure.stamp\n"
+                    "\t$(call meshfig_cmd,%s)\n",
+                    dir, stems[dump], dir, stems[dump], dir, S, R, S, dir, stems[dump], dir, S);
         rc =
             pathf(path, sizeof path, "%s/table.stamp", dir) ? HX_EINVAL : stamp(pc, path, fill_table, x, raw);
     }

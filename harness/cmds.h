@@ -12,5 +12,15 @@ int cmd_eval(int argc, char **argv);
 int cmd_describe(int argc, char **argv);
 /* harness plan: make's plan of studies (cells, prerequisites, key stamps; cmd_plan.c). */
 int cmd_plan(int argc, char **argv);
+/* harness worst: a cell's k worst vertices with their local mesh quality (cmd_worst.c). */
+int cmd_worst(int argc, char **argv);
+/* harness dump: a cell's vertex dump (CELL.vtx) from its store (cmd_dump.c). */
+int cmd_dump(int argc, char **argv);
+/* harness plot: a figure (PNG and PDF) of a result or histogram table (cmd_plot.c). */
+int cmd_plot(int argc, char **argv);
+/* harness picture: a mesh shaded and coloured by a vertex value (cmd_picture.c). */
+int cmd_picture(int argc, char **argv);
+/* harness report: fill the report templates from the result tables (cmd_report.c). */
+int cmd_report(int argc, char **argv);
 
 #endif

@@ -1,15 +1,22 @@
 /* run.c: the study runner.  Data flow: sample a mesh per (surface, rho, sigma,
  * noise power, size, seed) with the study's sampler, evaluate the exact truth at
- * each vertex's (u,v), run each estimator (with the normal it asked for), compare
- * over interior vertices, write one row per (estimator, quantity, mesh) and pooled
- * rows over the seeds of a size.  Parsing is in study_parse.c, tables and orders in
- * table.c.                                                                       */
+ * each vertex's (u,v), run each estimator (with the normal it asked for), and
+ * append to that estimator's per-vertex store (store.h) every vertex's estimate
+ * and error of each quantity, its flags (boundary, complete support of the spec
+ * from mask_complete, near-umbilic), hop distance and local mesh quality; the
+ * estimator's time goes to a separate timing record.  A cell ("run --cell") is one
+ * spec's store plus CELL.time; for rows ("run -o", "study", the tests) the stores
+ * go to temporary files and the rows are computed from them by the same code as
+ * "harness table" (table.c), so a cell's table and a direct run agree exactly.
+ * Parsing is in study_parse.c, tables in table.c, orders in orders.c.            */
 #include "run.h"
 
+#include "mask.h"
 #include "metrics.h"
 #include "samp.h"
+#include "store.h"
 
-#include <gsl/gsl_histogram.h>
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -51,6 +58,38 @@ int run_plan_mesh(const run_exp *x, int sfi, int mi, int si, samp_info *info)
     samp_opts o;
     run_mesh_opts(x, mi, si, 0, 0, &o);
     int q = hx_set_quiet(1), rc = samp_plan(x->samplers[mi], x->surf[sfi], x->par[sfi], &o, info);
+    hx_set_quiet(q);
+    return rc;
+}
+
+uint32_t run_mesh_count(const run_exp *x)
+{
+    return (uint32_t) (x->nsurf * x->nsamp * x->nrho * x->nsigma * x->npower * x->nsize * x->nseed);
+}
+
+int run_resample_mesh(const run_exp *x, uint32_t index, const char *cache_dir, mesh **m, samp_info *info)
+{
+    uint32_t i = index;
+    int sd = (int) (i % (uint32_t) x->nseed);
+    i /= (uint32_t) x->nseed;
+    int si = (int) (i % (uint32_t) x->nsize);
+    i /= (uint32_t) x->nsize;
+    int pi = (int) (i % (uint32_t) x->npower);
+    i /= (uint32_t) x->npower;
+    int gi = (int) (i % (uint32_t) x->nsigma);
+    i /= (uint32_t) x->nsigma;
+    int ri = (int) (i % (uint32_t) x->nrho);
+    i /= (uint32_t) x->nrho;
+    int smi = (int) (i % (uint32_t) x->nsamp);
+    int sfi = (int) (i / (uint32_t) x->nsamp);
+    *m = NULL;
+    if (sfi >= x->nsurf)
+        return HX_EINVAL;
+    samp_opts o;
+    run_mesh_opts(x, smi, si, ri, sd, &o);
+    samp_noise nz = {x->noise, x->sigma[gi], x->power[pi]};
+    int q = hx_set_quiet(1);
+    int rc = samp_mesh_cached(cache_dir, x->samplers[smi], x->surf[sfi], x->par[sfi], &o, &nz, m, info);
     hx_set_quiet(q);
     return rc;
 }
@@ -130,9 +169,8 @@ static int truth_eval(const surface *sf, const double *par, const mesh *m, unsig
 }
 
 
-/* Error of quantity q at vertex i (NaN when the estimate is not finite); for theta,
- * *skip is set at near-umbilic vertices.                                          */
-static double error_at(int q, const est_out *o, const truth *t, size_t i, double umbilic, int *skip)
+/* Error of quantity q at vertex i (run.h). */
+double run_vertex_error(int q, const est_out *o, const est_out *t, size_t i, double umbilic, int *skip)
 {
     *skip = 0;
     switch (q) {
@@ -151,7 +189,7 @@ static double error_at(int q, const est_out *o, const truth *t, size_t i, double
     return (double) NAN;
 }
 
-static double estimate_at(int q, const est_out *o, size_t i)
+double run_vertex_estimate(int q, const est_out *o, size_t i)
 {
     switch (q) {
     case Q_H: return o->H[i];
@@ -162,68 +200,6 @@ static double estimate_at(int q, const est_out *o, size_t i)
     case Q_NORMAL: return o->n[3 * i];
     }
     return (double) NAN;
-}
-
-typedef struct {   /* pooled errors of one (spec, quantity) over the seeds of a size */
-    double *e;
-    size_t n, cap;
-    size_t nonfinite_b, skipped, vertices;
-    double seconds;
-} pool;
-
-static int pool_add(pool *p, const double *e, size_t n)
-{
-    if (n == 0)
-        return HX_OK;
-    if (p->n + n > p->cap) {
-        size_t cap = 2 * (p->n + n);
-        double *ne = realloc(p->e, cap * sizeof *ne);
-        if (!ne)
-            HX_ERROR(HX_ENOMEM, "out of memory pooling errors");
-        p->e = ne;
-        p->cap = cap;
-    }
-    memcpy(p->e + p->n, e, n * sizeof *e);
-    p->n += n;
-    return HX_OK;
-}
-
-/* What a row says about its mesh (the columns after the statistics). */
-typedef struct {
-    const char *surface, *sampler, *noise;
-    double rho, sigma, power, h, spacing;
-    mesh_qual q;
-} row_ctx;
-
-/* Mesh quality pooled over seeds: the extremes of all. */
-static void qual_merge(mesh_qual *a, const mesh_qual *b, int first)
-{
-    if (first) {
-        *a = *b;
-        return;
-    }
-    a->min_angle = fmin(a->min_angle, b->min_angle);
-    a->max_angle = fmax(a->max_angle, b->max_angle);
-    a->valence_min = a->valence_min < b->valence_min ? a->valence_min : b->valence_min;
-    a->valence_max = a->valence_max > b->valence_max ? a->valence_max : b->valence_max;
-}
-
-typedef struct {
-    size_t vertices, nf_b, skipped;
-    const char *seed;
-    double secs;
-    int threads;
-} row_counts;
-
-static void write_row(FILE *out, const row_ctx *c, const est_spec *s, int q, const row_counts *n,
-                      const met_stats *st)
-{
-    fprintf(out, "%s\t%s\t%s\t%s\t%g\t%.9g\t%zu\t%zu\t%s\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%zu\t%zu\t%zu\t%.6f\t%.6f\t%d",
-            s->name, est_spec_source(s), qnames[q], c->surface, c->rho, c->h, n->vertices, st->n, n->seed,
-            st->rms, st->mean, st->max, st->median, st->p99, st->nonfinite, n->nf_b, n->skipped, n->secs,
-            1e6 * n->secs / (double) n->vertices, n->threads);
-    fprintf(out, "\t%s\t%s\t%g\t%g\t%.6g\t%.4f\t%.4f\t%d\t%d\n", c->sampler, c->noise, c->sigma, c->power,
-            c->spacing, c->q.min_angle, c->q.max_angle, c->q.valence_min, c->q.valence_max);
 }
 
 int run_is_dump(const run_exp *x, const char *spec)
@@ -253,16 +229,17 @@ int run_study(const run_exp *x, const char *only, const run_sinks *sk, int progr
 /* The state of one study run, shared by the steps below. */
 typedef struct {
     const run_exp *x;
-    const run_sinks *sk;
-    FILE *hist;                     /* NULL unless the study asks for histograms */
+    run_cell_sinks sk;              /* store and time NULL: rows mode */
     const run_monitor *mon;
     int sel[RUN_MAX], nsel;         /* the selected specs, indices into x->spec */
     int threads;
-    int dumped;                     /* the vertex dump is written once */
-    pool pools[RUN_MAX][Q_COUNT];   /* pooled errors over the seeds of one size */
-    mesh_qual pool_q;               /* and the pooled mesh quality */
-    double pool_spacing, pool_h;
-    double *err;                    /* one error per vertex of the current mesh */
+    uint32_t nmesh;                 /* meshes in the study */
+    store_writer w[RUN_MAX];        /* one store per selected spec */
+    FILE *tmp[RUN_MAX];             /* its temporary file (rows mode), or NULL */
+    double *secs[RUN_MAX];          /* estimator time per mesh, per spec */
+    store_mesh sm;                  /* the current mesh's per-vertex record */
+    unsigned char *base_flags;      /* its flags without the spec's mask bit */
+    unsigned char *mask;            /* a spec's complete mask */
 } study;
 
 /* Where a mesh sits in the study's loops. */
@@ -275,11 +252,12 @@ typedef struct {
     mesh_idx ix;
     const surface *sf;
     const double *par;
-    row_ctx ctx;
     char seed[32];
+    double rho;
     const mesh *m;
     const truth *t;
     samp_info info;
+    uint32_t index;
 } mesh_ctx;
 
 static unsigned spec_quantities(const run_exp *x, const est_spec *s)
@@ -288,111 +266,33 @@ static unsigned spec_quantities(const run_exp *x, const est_spec *s)
     return x->quantities ? qs & x->quantities : qs;
 }
 
-/* Histogram of the estimates of quantity q at interior vertices; the outer bins
- * also count everything beyond them (paper, Fig. 4 bottom).                      */
-static void write_hist(const study *st, const mesh_ctx *mc, const est_spec *s, int q, const est_out *o)
-{
-    const run_exp *x = st->x;
-    gsl_histogram *g = gsl_histogram_alloc((size_t) x->hist_bins);
-    gsl_histogram_set_ranges_uniform(g, x->hist_lo, x->hist_hi);
-    double eps = 1e-12 * (x->hist_hi - x->hist_lo);
-    for (size_t i = 0; i < mc->m->nv; i++) {
-        if (mc->m->vflag[i] != 0)
-            continue;
-        double v = estimate_at(q, o, i);
-        if (!isfinite(v))
-            continue;
-        v = fmin(fmax(v, x->hist_lo), x->hist_hi - eps);
-        gsl_histogram_increment(g, v);
-    }
-    for (size_t b = 0; b < g->n; b++)
-        fprintf(st->hist, "%s\t%s\t%s\t%s\t%g\t%.9g\t%s\t%.9g\t%.9g\t%.0f\n", s->name,
-                est_spec_source(s), qnames[q], mc->sf->name, mc->ctx.rho, mc->info.h, mc->seed,
-                g->range[b], g->range[b + 1], g->bin[b]);
-    gsl_histogram_free(g);
-}
-
-/* Per-face corners with the error of the first quantity: each triangle (a, b, c)
- * as two gnuplot scans (a b) and (c c), so pm3d draws any mesh, grid or not.    */
-static void write_vtx(const study *st, const mesh_ctx *mc, const est_spec *s, unsigned qs, const est_out *o)
-{
-    const run_exp *x = st->x;
-    FILE *vtx = st->sk->vtx;
-    const mesh *m = mc->m;
-    int q0 = 0;
-    while (q0 < Q_COUNT && !(qs & (1u << q0)))
-        q0++;
-    fprintf(vtx, "# %s %s %s rho %g h %g seed %s: x y z error_%s interior (per face: a b, c c)\n", x->name,
-            s->label, mc->sf->name, mc->ctx.rho, mc->info.h, mc->seed, q0 < Q_COUNT ? qnames[q0] : "none");
-    for (size_t f = 0; f < m->nf; f++) {
-        const int *t = m->f + 3 * f;
-        const int order[4] = {t[0], t[1], t[2], t[2]};
-        for (int c = 0; c < 4; c++) {
-            size_t i = (size_t) order[c];
-            int skip;
-            double e = q0 < Q_COUNT ? error_at(q0, o, mc->t, i, x->umbilic, &skip) : (double) NAN;
-            fprintf(vtx, "%.9g %.9g %.9g %.9g %d\n%s", m->x[3 * i], m->x[3 * i + 1], m->x[3 * i + 2], e,
-                    m->vflag[i] == 0, c == 1 ? "\n" : c == 3 ? "\n\n" : "");
-        }
-    }
-}
-
-/* Errors of quantity q at interior vertices into st->err; non-finite boundary
- * estimates and skipped near-umbilic vertices are counted.                        */
-static size_t collect_errors(study *st, const mesh_ctx *mc, int q, const est_out *o, size_t *nf_b, size_t *skipped)
-{
-    const mesh *m = mc->m;
-    size_t ne = 0;
-    *nf_b = *skipped = 0;
-    for (size_t i = 0; i < m->nv; i++) {
-        int skip;
-        double e = error_at(q, o, mc->t, i, st->x->umbilic, &skip);
-        if (m->vflag[i] != 0) {
-            *nf_b += m->vflag[i] == MESH_BOUNDARY && !isfinite(estimate_at(q, o, i));
-            continue;
-        }
-        if (skip) {
-            (*skipped)++;
-            continue;
-        }
-        st->err[ne++] = e;
-    }
-    return ne;
-}
-
-/* Compare the outputs o of spec k (run in secs) with the truth: one row per quantity,
- * the histogram and the vertex dump where asked, errors pooled over seeds.        */
-static int score_cell(study *st, const mesh_ctx *mc, int k, const est_out *o, double secs)
+/* Append spec k's outputs o on the current mesh to its store: estimates and errors
+ * of its quantities (theta's error also at near-umbilic vertices, which carry
+ * STORE_UMBILIC), the complete-support bit.                                     */
+static int store_cell(study *st, const mesh_ctx *mc, int k, const est_out *o, double secs)
 {
     const run_exp *x = st->x;
     const est_spec *s = &x->spec[st->sel[k]];
     unsigned qs = spec_quantities(x, s);
-    int rc = HX_OK, first_q = 1;
-    for (int q = 0; q < Q_COUNT && !rc; q++) {
+    const mesh *m = mc->m;
+    store_mesh *sm = &st->sm;
+    if (mask_complete(m, s, st->mask))
+        return HX_ENOMEM;
+    for (size_t i = 0; i < m->nv; i++)
+        sm->flags[i] = (unsigned char) (st->base_flags[i] | (st->mask[i] ? STORE_COMPLETE : 0));
+    for (int q = 0; q < Q_COUNT; q++) {
         if (!(qs & (1u << q)))
             continue;
-        size_t nf_b, skipped, ne = collect_errors(st, mc, q, o, &nf_b, &skipped);
-        if (st->hist && first_q)
-            write_hist(st, mc, s, q, o);
-        first_q = 0;
-        if (x->nseed > 1) {
-            pool *p = &st->pools[k][q];
-            rc = pool_add(p, st->err, ne);
-            p->nonfinite_b += nf_b;
-            p->skipped += skipped;
-            p->vertices += mc->m->nv;
-            p->seconds += secs;
+        double *est = sm->est[q], *err = sm->err[q];
+#pragma omp parallel for schedule(static)
+        for (long i = 0; i < (long) m->nv; i++) {
+            int skip;
+            est[i] = run_vertex_estimate(q, o, (size_t) i);
+            err[i] = run_vertex_error(q, o, mc->t, (size_t) i, -1.0, &skip);
         }
-        met_stats ms;
-        met_compute(st->err, ne, &ms);
-        row_counts n = {mc->m->nv, nf_b, skipped, mc->seed, secs, st->threads};
-        write_row(st->sk->rows, &mc->ctx, s, q, &n, &ms);
     }
-    if (st->sk->vtx && !st->dumped && run_is_dump(x, x->spec_text[st->sel[k]])) {
-        write_vtx(st, mc, s, qs, o);
-        st->dumped = 1;
-    }
-    return rc;
+    st->secs[k][mc->index] = secs;
+    return store_put_mesh(&st->w[k], sm, qs);
 }
 
 /* Run every selected spec on one sampled mesh; normal fields from normal estimators
@@ -429,7 +329,7 @@ static int run_mesh_specs(study *st, const mesh_ctx *mc, run_event *ev)
             st->mon->cell(st->mon->ctx, ev, 1);
         if (rc)
             break;
-        rc = score_cell(st, mc, k, &o, secs);
+        rc = store_cell(st, mc, k, &o, secs);
         est_out_free(&o);
     }
     for (int c = 0; c < ncached; c++)
@@ -446,13 +346,51 @@ static int mesh_number(const run_exp *x, const mesh_idx *ix)
             ix->sd);
 }
 
+/* The per-vertex record of the mesh (shared by every spec): flags, hop distance,
+ * quality, uv, the mesh's description; the near-umbilic bit where k1, k2 known.   */
+static int fill_record(study *st, const mesh_ctx *mc, const mesh *m, const truth *t)
+{
+    const run_exp *x = st->x;
+    store_mesh *sm = &st->sm;
+    unsigned all = 0;
+    for (int k = 0; k < st->nsel; k++)
+        all |= spec_quantities(x, &x->spec[st->sel[k]]);
+    if (store_mesh_fill(sm, m, m->uv, all))
+        return HX_ENOMEM;
+    snprintf(sm->surface, sizeof sm->surface, "%s", mc->sf->name);
+    snprintf(sm->sampler, sizeof sm->sampler, "%s", x->samplers[mc->ix.mi]->name);
+    snprintf(sm->noise, sizeof sm->noise, "%s", samp_noise_name(x->noise));
+    sm->rho = x->rho[mc->ix.ri];
+    sm->sigma = x->sigma[mc->ix.gi];
+    sm->power = x->power[mc->ix.pi];
+    sm->h = mc->info.h;
+    sm->spacing = mc->info.spacing;
+    sm->seed = x->seed[mc->ix.sd];
+    sm->index = mc->index;
+    sm->seed_index = (uint32_t) mc->ix.sd;
+    sm->nseed = (uint32_t) x->nseed;
+    mesh_quality(m, &sm->q);
+    free(st->base_flags);
+    free(st->mask);
+    st->base_flags = hx_alloc(m->nv ? m->nv : 1, 1, "vertex flags");
+    st->mask = hx_alloc(m->nv ? m->nv : 1, 1, "support mask");
+    if (!st->base_flags || !st->mask)
+        return HX_ENOMEM;
+    for (size_t i = 0; i < m->nv; i++) {
+        unsigned char f = sm->flags[i];
+        if (t->k1 && fabs(t->k1[i] - t->k2[i]) < x->umbilic)
+            f |= STORE_UMBILIC;
+        st->base_flags[i] = f;
+    }
+    return HX_OK;
+}
+
 /* Sample the mesh at ix, evaluate its truth and run the specs on it. */
 static int run_one_mesh(study *st, const mesh_idx *ix)
 {
     const run_exp *x = st->x;
-    mesh_ctx mc = {.ix = *ix, .sf = x->surf[ix->sfi], .par = x->par[ix->sfi]};
-    mc.ctx = (row_ctx){.surface = mc.sf->name, .sampler = x->samplers[ix->mi]->name, .noise = samp_noise_name(x->noise),
-                       .rho = x->rho[ix->ri], .sigma = x->sigma[ix->gi], .power = x->power[ix->pi]};
+    mesh_ctx mc = {.ix = *ix, .sf = x->surf[ix->sfi], .par = x->par[ix->sfi], .rho = x->rho[ix->ri]};
+    mc.index = (uint32_t) mesh_number(x, ix);
     snprintf(mc.seed, sizeof mc.seed, "%lu", x->seed[ix->sd]);
     samp_opts o;
     run_mesh_opts(x, ix->mi, ix->si, ix->ri, ix->sd, &o);
@@ -463,80 +401,25 @@ static int run_one_mesh(study *st, const mesh_idx *ix)
                               &mc.info);
     if (rc)
         return rc;
-    mc.ctx.h = mc.info.h;
-    mc.ctx.spacing = mc.info.spacing;
-    mesh_quality(m, &mc.ctx.q);
-    qual_merge(&st->pool_q, &mc.ctx.q, ix->sd == 0);
-    st->pool_spacing += mc.info.spacing / x->nseed;
-    st->pool_h = mc.info.h;
-    if ((rc = truth_eval(mc.sf, mc.par, m, truth_needs(x, st->sel, st->nsel), &t)) != 0) {
+    if ((rc = truth_eval(mc.sf, mc.par, m, truth_needs(x, st->sel, st->nsel), &t)) != 0 ||
+        (rc = fill_record(st, &mc, m, &t)) != 0) {
+        truth_free(&t);
         mesh_free(m);
         return rc;
     }
-    /* The truth is stored; estimators never read uv (meshes from files have none),
-     * so give its 16 bytes per vertex back before they run.                       */
+    /* The truth and uv are stored; estimators never read uv (meshes from files have
+     * none), so give its 16 bytes per vertex back before they run.                */
     free(m->uv);
     m->uv = NULL;
-    free(st->err);
-    st->err = hx_alloc(m->nv, sizeof *st->err, "errors");
-    if (!st->err) {
-        truth_free(&t);
-        mesh_free(m);
-        return HX_ENOMEM;
-    }
     mc.m = m;
     mc.t = &t;
-    int nmesh = x->nsurf * x->nsamp * x->nrho * x->nsigma * x->npower * x->nsize * x->nseed;
-    run_event ev = {x->name, mc.sf->name, mc.ctx.rho, mc.info.h, x->seed[ix->sd], mc.info.shape, m->nv,
-                    ix->sfi, ix->mi, ix->si, mesh_number(x, ix), nmesh, NULL, 0, st->nsel};
+    run_event ev = {x->name, mc.sf->name, mc.rho, mc.info.h, x->seed[ix->sd], mc.info.shape, m->nv,
+                    ix->sfi, ix->mi, ix->si, (int) mc.index, (int) st->nmesh, NULL, 0, st->nsel};
     if (st->mon && st->mon->mesh)
         st->mon->mesh(st->mon->ctx, &ev);
     rc = run_mesh_specs(st, &mc, &ev);
     truth_free(&t);
     mesh_free(m);
-    return rc;
-}
-
-/* Rows with seed "all": the errors of every seed of one size pooled. */
-static void write_pooled(study *st, const mesh_idx *ix, double h)
-{
-    const run_exp *x = st->x;
-    row_ctx ctx = {x->surf[ix->sfi]->name, x->samplers[ix->mi]->name, samp_noise_name(x->noise), x->rho[ix->ri],
-                   x->sigma[ix->gi], x->power[ix->pi], h, st->pool_spacing, st->pool_q};
-    for (int k = 0; k < st->nsel; k++) {
-        const est_spec *s = &x->spec[st->sel[k]];
-        unsigned qs = spec_quantities(x, s);
-        for (int q = 0; q < Q_COUNT; q++) {
-            if (!(qs & (1u << q)))
-                continue;
-            pool *p = &st->pools[k][q];
-            met_stats ms;
-            met_compute(p->e, p->n, &ms);
-            row_counts n = {p->vertices / (size_t) x->nseed, p->nonfinite_b, p->skipped, "all",
-                            p->seconds / x->nseed, st->threads};
-            write_row(st->sk->rows, &ctx, s, q, &n, &ms);
-        }
-    }
-}
-
-/* All seeds of one size, then the pooled rows. */
-static int run_size(study *st, mesh_idx ix)
-{
-    const run_exp *x = st->x;
-    for (int k = 0; k < st->nsel; k++)
-        for (int q = 0; q < Q_COUNT; q++) {
-            pool *p = &st->pools[k][q];
-            p->n = p->nonfinite_b = p->skipped = p->vertices = 0;
-            p->seconds = 0.0;
-        }
-    st->pool_spacing = 0.0;
-    int rc = HX_OK;
-    for (ix.sd = 0; ix.sd < x->nseed && !rc; ix.sd++)
-        rc = run_one_mesh(st, &ix);
-    if (!rc && x->nseed > 1) {
-        ix.sd = 0;
-        write_pooled(st, &ix, st->pool_h);
-    }
     return rc;
 }
 
@@ -556,29 +439,10 @@ static int select_specs(study *st, const char *only)
     HX_ERROR(HX_EINVAL, "%s: no estimator '%s' in this study; it has: %s", x->path, only, list);
 }
 
-int run_study_mon(const run_exp *x, const char *only, const run_sinks *sk, const run_monitor *mon)
+/* Every surface x sampler x rho x sigma x power x size x seed. */
+static int run_meshes(study *st)
 {
-    static study st; /* large (pools); one study at a time per process */
-    memset(&st, 0, sizeof st);
-    st.x = x;
-    st.sk = sk;
-    st.hist = x->hist_bins > 0 ? sk->hist : NULL;
-    st.mon = mon;
-    if (select_specs(&st, only))
-        return HX_EINVAL;
-    st.threads = x->threads;
-#ifdef _OPENMP
-    if (st.threads > 0)
-        omp_set_num_threads(st.threads);
-    st.threads = omp_get_max_threads();
-#else
-    st.threads = 1;
-#endif
-    fprintf(sk->rows, "%s\n", run_header);
-    if (st.hist)
-        fprintf(st.hist, "%s\n", run_hist_header);
-
-    /* Every surface x sampler x rho x sigma x power x size x seed. */
+    const run_exp *x = st->x;
     int rc = HX_OK;
     mesh_idx ix = {0};
     for (ix.sfi = 0; ix.sfi < x->nsurf && !rc; ix.sfi++)
@@ -587,10 +451,113 @@ int run_study_mon(const run_exp *x, const char *only, const run_sinks *sk, const
                 for (ix.gi = 0; ix.gi < x->nsigma && !rc; ix.gi++)
                     for (ix.pi = 0; ix.pi < x->npower && !rc; ix.pi++)
                         for (ix.si = 0; ix.si < x->nsize && !rc; ix.si++)
-                            rc = run_size(&st, ix);
-    for (int k = 0; k < RUN_MAX; k++)
-        for (int q = 0; q < Q_COUNT; q++)
-            free(st.pools[k][q].e);
-    free(st.err);
+                            for (ix.sd = 0; ix.sd < x->nseed && !rc; ix.sd++)
+                                rc = run_one_mesh(st, &ix);
     return rc;
+}
+
+/* Start the store of selected spec k on fp. */
+static int begin_store(study *st, int k, FILE *fp, const char *name)
+{
+    const run_exp *x = st->x;
+    const est_spec *s = &x->spec[st->sel[k]];
+    store_head h;
+    memset(&h, 0, sizeof h);
+    snprintf(h.study, sizeof h.study, "%s", x->name);
+    snprintf(h.path, sizeof h.path, "%s", x->path);
+    h.has_est = x->hist_bins > 0;
+    snprintf(h.spec, sizeof h.spec, "%s", x->spec_text[st->sel[k]]);
+    snprintf(h.name, sizeof h.name, "%s", s->name);
+    snprintf(h.source, sizeof h.source, "%s", est_spec_source(s));
+    snprintf(h.label, sizeof h.label, "%s", s->label);
+    h.quantities = spec_quantities(x, s);
+    h.umbilic = x->umbilic;
+    h.nmesh = st->nmesh;
+    st->secs[k] = hx_alloc(st->nmesh ? st->nmesh : 1, sizeof(double), "timings");
+    if (!st->secs[k])
+        return HX_ENOMEM;
+    return store_begin(&st->w[k], fp, name, &h);
+}
+
+/* Run the selected specs into stores (ck: a cell; NULL: temporaries, rows to rows). */
+static int study_run(const run_exp *x, const char *only, const run_cell_sinks *ck, const run_sinks *rs,
+                     const run_monitor *mon)
+{
+    static study st; /* large; one study at a time per process */
+    memset(&st, 0, sizeof st);
+    st.x = x;
+    if (ck)
+        st.sk = *ck;
+    const run_cell_sinks *sk = &st.sk;
+    st.mon = mon;
+    if (select_specs(&st, only))
+        return HX_EINVAL;
+    if (sk->store && st.nsel != 1)
+        HX_ERROR(HX_EINVAL, "%s: a cell holds one estimator; select one with --only", x->path);
+    st.threads = x->threads;
+#ifdef _OPENMP
+    if (st.threads > 0)
+        omp_set_num_threads(st.threads);
+    st.threads = omp_get_max_threads();
+#else
+    st.threads = 1;
+#endif
+    st.nmesh = (uint32_t) (x->nsurf * x->nsamp * x->nrho * x->nsigma * x->npower * x->nsize * x->nseed);
+    int rc = HX_OK;
+    for (int k = 0; k < st.nsel && !rc; k++) {
+        FILE *fp = sk->store;
+        if (!fp) {
+            fp = st.tmp[k] = tmpfile();
+            if (!fp)
+                HX_REPORT(rc = HX_EIO, "cannot create a temporary store: %s", strerror(errno));
+        }
+        if (!rc)
+            rc = begin_store(&st, k, fp, sk->name ? sk->name : "a temporary store");
+    }
+    if (!rc)
+        rc = run_meshes(&st);
+    for (int k = 0; k < st.nsel && !rc; k++)
+        rc = store_end(&st.w[k]);
+    if (!rc && sk->time)
+        rc = store_write_time(sk->time, st.threads, st.secs[0], st.nmesh);
+    if (!rc && !ck) {
+        /* The rows from the stores, by the code of "harness table". */
+        run_cell_src src[RUN_MAX];
+        for (int k = 0; k < st.nsel; k++) {
+            rewind(st.tmp[k]);
+            src[k] = (run_cell_src){"a temporary store", st.tmp[k], st.secs[k], st.threads};
+        }
+        rc = run_rows_from_stores(x, st.nsel, src, rs->rows, x->hist_bins > 0 ? rs->hist : NULL, NULL);
+        /* The vertex dump from the dump spec's store, as "harness dump" writes it. */
+        for (int k = 0; k < st.nsel && !rc && rs->vtx; k++) {
+            if (!run_is_dump(x, x->spec_text[st.sel[k]]))
+                continue;
+            store_reader r;
+            rewind(st.tmp[k]);
+            if (!(rc = store_open_fp(&r, st.tmp[k], "a temporary store")))
+                rc = store_write_dump(rs->vtx, &r, 1, x, x->cache_dir[0] ? x->cache_dir : NULL);
+            break;
+        }
+    }
+    for (int k = 0; k < st.nsel; k++) {
+        if (st.tmp[k])
+            fclose(st.tmp[k]);
+        free(st.secs[k]);
+    }
+    store_mesh_free(&st.sm);
+    free(st.base_flags);
+    free(st.mask);
+    return rc;
+}
+
+int run_study_mon(const run_exp *x, const char *only, const run_sinks *sk, const run_monitor *mon)
+{
+    return study_run(x, only, NULL, sk, mon);
+}
+
+int run_cell_mon(const run_exp *x, const char *only, const run_cell_sinks *ck, const run_monitor *mon)
+{
+    if (!ck->store)
+        HX_ERROR(HX_EINVAL, "%s: a cell needs a store", x->path);
+    return study_run(x, only, ck, NULL, mon);
 }

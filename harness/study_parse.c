@@ -302,6 +302,33 @@ static int k_layout(run_exp *x, pctx *c, const char *where, char *val)
     HX_ERROR(HX_EINVAL, "%s: layout: unknown '%s'; valid: long summary histogram", where, val);
 }
 
+static int k_measure(run_exp *x, pctx *c, const char *where, char *val)
+{
+    (void) c;
+    for (int k = 0; k < 3; k++)
+        if (strcmp(val, run_measure_name(k)) == 0) {
+            x->measure = k;
+            return HX_OK;
+        }
+    HX_ERROR(HX_EINVAL, "%s: measure: unknown '%s'; valid: interior complete common", where, val);
+}
+
+static int k_angle_bins(run_exp *x, pctx *c, const char *where, char *val)
+{
+    (void) c;
+    char *tok[RUN_MAX];
+    int n;
+    long b;
+    if (split(where, "angle_bins", val, tok, &n))
+        return HX_EINVAL;
+    if (n != 3 || num_double_q(tok[0], 0.0, 180.0, &x->angle_lo) || num_double_q(tok[1], 0.0, 180.0, &x->angle_hi) ||
+        num_long_q(tok[2], 1, 10000, &b) || !(x->angle_lo < x->angle_hi))
+        HX_ERROR(HX_EINVAL, "%s: angle_bins: want 'lo hi bins' in degrees with 0 <= lo < hi <= 180, 1 <= bins <= 10000",
+                 where);
+    x->angle_bins = (int) b;
+    return HX_OK;
+}
+
 static int k_plot(run_exp *x, pctx *c, const char *where, char *val)
 {
     (void) c;
@@ -345,6 +372,8 @@ static const struct {
     {"histogram", k_histogram, "lo hi bins: histograms of the first quantity's estimates"},
     {"dump", k_dump, "one estimator spec whose per-vertex errors are dumped for a mesh picture"},
     {"layout", k_layout, "long | summary | histogram: the table's shape (default long)"},
+    {"measure", k_measure, "interior | complete | common: the vertices a table compares (default complete)"},
+    {"angle_bins", k_angle_bins, "lo hi bins (degrees): TABLE-angle.tsv, error binned by the vertex's smallest angle"},
     {"plot", k_plot, "scripts/NAME.gp draws the figure"},
     {"title", k_title, "figure title"},
 };
@@ -566,6 +595,7 @@ static void set_defaults(run_exp *x, const char *name)
     x->nseed = 1;
     x->seed[0] = 1;
     x->umbilic = 1e-3;
+    x->measure = RUN_MEASURE_COMPLETE;
     snprintf(x->normals, sizeof x->normals, "exact");
 }
 

@@ -1,9 +1,17 @@
-/* table.c: the column table of result rows, tables from cells, and fitted orders.
+/* table.c: the column table of result rows, and tables from cells: every row,
+ * histogram and angle bin is computed from the cells' per-vertex stores
+ * (store.h) over the vertices of the study's measure (interior, complete or
+ * common; docs/studies.md), so a new metric or mask needs no estimator to rerun.
+ * Fitted orders: orders.c.
  * Every reader here looks columns up by header name (run_col), never by position,
  * and holds rows in growing arrays: no fixed row limits.                         */
 #include "run.h"
 
 #include "metrics.h"
+#include "store.h"
+#include "provenance.h"
+
+#include <gsl/gsl_histogram.h>
 
 #include <errno.h>
 #include <math.h>
@@ -11,36 +19,38 @@
 #include <string.h>
 
 const run_column run_columns[] = {
-    {"estimator", "estimator name"},
-    {"normals", "normal source: exact, a normal estimator, or - when none is used"},
-    {"quantity", "H K k1 k2 theta normal"},
-    {"surface", "surface name"},
-    {"rho", "perturbation length / h"},
-    {"h", "the sampler's h for this mesh"},
-    {"vertices", "vertices of the mesh (mean over seeds in pooled rows)"},
-    {"measured", "interior vertices compared (the non-finite among them are counted in nonfinite)"},
-    {"seed", "generator seed, or all for the pooled rows"},
-    {"rms", "root mean square of the error"},
-    {"mean", "mean signed error (bias)"},
-    {"max", "largest absolute error"},
-    {"median", "median absolute error"},
-    {"p99", "99th percentile of the absolute error"},
-    {"nonfinite", "interior vertices whose estimate is NaN or infinite (not in the statistics)"},
-    {"nonfinite_boundary", "boundary vertices whose estimate is not finite (not measured)"},
-    {"skipped", "near-umbilic vertices the direction error leaves out"},
-    {"seconds", "wall time of the estimator on the whole mesh"},
-    {"us_per_vertex", "seconds / vertices * 1e6"},
-    {"threads", "OpenMP threads"},
-    {"sampler", "the sampler that made the mesh"},
-    {"noise", "none normal tangent iso"},
-    {"sigma", "noise standard deviation / h^noise_power"},
-    {"noise_power", "exponent of h in the noise's standard deviation"},
-    {"spacing", "sqrt(parameter-domain area / vertices)"},
-    {"min_angle", "smallest triangle angle of the mesh, degrees (over all seeds when pooled)"},
-    {"max_angle", "largest triangle angle of the mesh, degrees"},
-    {"valence_min", "smallest valence of an interior vertex"},
-    {"valence_max", "largest valence of an interior vertex"},
-    {NULL, NULL}};
+    {"estimator", "text", "estimator name"},
+    {"normals", "text", "normal source: exact, a normal estimator, or - when none is used"},
+    {"quantity", "text", "H K k1 k2 theta normal"},
+    {"surface", "text", "surface name"},
+    {"rho", "real", "perturbation length / h"},
+    {"h", "real", "the sampler's h for this mesh"},
+    {"vertices", "count", "vertices of the mesh (mean over seeds in pooled rows)"},
+    {"measured", "count",
+     "vertices compared: the measure's set (interior, complete support, or common to all "
+     "estimators) less the near-umbilic ones for theta; the non-finite among them are in nonfinite"},
+    {"seed", "text", "generator seed, or all for the pooled rows"},
+    {"rms", "real", "root mean square of the error"},
+    {"mean", "real", "mean signed error (bias)"},
+    {"max", "real", "largest absolute error"},
+    {"median", "real", "median absolute error"},
+    {"p99", "real", "99th percentile of the absolute error"},
+    {"nonfinite", "count", "measured vertices whose estimate is NaN or infinite (not in the statistics)"},
+    {"nonfinite_boundary", "count", "boundary vertices whose estimate is not finite (not measured)"},
+    {"skipped", "count", "near-umbilic vertices the direction error leaves out"},
+    {"seconds", "real", "wall time of the estimator on the whole mesh"},
+    {"us_per_vertex", "real", "seconds / vertices * 1e6"},
+    {"threads", "count", "OpenMP threads"},
+    {"sampler", "text", "the sampler that made the mesh"},
+    {"noise", "text", "none normal tangent iso"},
+    {"sigma", "real", "noise standard deviation / h^noise_power"},
+    {"noise_power", "real", "exponent of h in the noise's standard deviation"},
+    {"spacing", "real", "sqrt(parameter-domain area / vertices)"},
+    {"min_angle", "real", "smallest triangle angle of the mesh, degrees (over all seeds when pooled)"},
+    {"max_angle", "real", "largest triangle angle of the mesh, degrees"},
+    {"valence_min", "count", "smallest valence of an interior vertex"},
+    {"valence_max", "count", "largest valence of an interior vertex"},
+    {NULL, NULL, NULL}};
 
 const char run_header[] =
     "estimator\tnormals\tquantity\tsurface\trho\th\tvertices\tmeasured\tseed\trms\tmean\tmax\tmedian\tp99\t"
@@ -68,33 +78,6 @@ int run_split_tabs(char *line, char **f, int cap)
         *p = '\0';
     }
     return n;
-}
-
-static int read_header(FILE *fp, char *line, size_t cap)
-{
-    while (fgets(line, (int) cap, fp))
-        if (line[0] != '#')
-            return 1;
-    return 0;
-}
-
-/* Copy the data rows of one file (after checking its header row) to out. */
-static int copy_rows(const char *path, const char *header, FILE *out)
-{
-    char line[8192];
-    FILE *fp = fopen(path, "r");
-    if (!fp)
-        HX_ERROR(HX_EIO, "cannot read %s: %s", path, strerror(errno));
-    if (!read_header(fp, line, sizeof line) || strcspn(line, "\n") != strlen(header) ||
-        strncmp(line, header, strlen(header)) != 0) {
-        fclose(fp);
-        HX_ERROR(HX_EINVAL, "%s:1: not a result file of this version (header differs; rerun make)", path);
-    }
-    while (fgets(line, sizeof line, fp))
-        if (line[0] != '#')
-            fputs(line, out);
-    fclose(fp);
-    return HX_OK;
 }
 
 /* ---- the summary pivot ------------------------------------------------------------- */
@@ -204,157 +187,449 @@ static int write_summary(FILE *longrows, FILE *out)
     return HX_OK;
 }
 
-int run_table(const run_exp *x, int ncell, char **cells, FILE *out, FILE *side)
+/* ---- rows from per-vertex stores ------------------------------------------------- */
+
+static const char *const measure_names[] = {"interior", "complete", "common"};
+
+const char *run_measure_name(int measure) { return measure_names[measure]; }
+
+int run_row_from_errors(FILE *out, const run_row_meta *r, size_t n, const double *est, const double *err,
+                        const unsigned char *vflag, const unsigned char *use, const unsigned char *umbilic,
+                        double *scratch)
 {
-    FILE *rows = x->layout == RUN_LAYOUT_LONG ? out : side;
-    FILE *tmp = NULL;
-    if (x->layout == RUN_LAYOUT_SUMMARY) {
-        tmp = tmpfile();
-        if (!tmp)
-            HX_ERROR(HX_EIO, "cannot create a temporary file: %s", strerror(errno));
-    }
-    FILE *dst[2] = {rows, tmp};
-    for (int d = 0; d < 2; d++)
-        if (dst[d])
-            fprintf(dst[d], "%s\n", run_header);
-    for (int c = 0; c < ncell; c++)
-        for (int d = 0; d < 2; d++)
-            if (dst[d] && copy_rows(cells[c], run_header, dst[d])) {
-                if (tmp)
-                    fclose(tmp);
-                return HX_EINVAL;
-            }
-    int rc = HX_OK;
-    if (x->layout == RUN_LAYOUT_SUMMARY)
-        rc = write_summary(tmp, out);
-    if (x->layout == RUN_LAYOUT_HISTOGRAM) {
-        fprintf(out, "%s\n", run_hist_header);
-        for (int c = 0; c < ncell && !rc; c++) {
-            char hp[1100];
-            snprintf(hp, sizeof hp, "%s.hist", cells[c]);
-            rc = copy_rows(hp, run_hist_header, out);
-        }
-    }
-    if (tmp)
-        fclose(tmp);
-    return rc;
-}
-
-/* ---- orders ------------------------------------------------------------------------ */
-
-typedef struct {
-    char key[320], seed[32];
-    double h, rms, median;
-} ord_row;
-
-enum { O_EST, O_SRC, O_Q, O_SURF, O_RHO, O_H, O_SEED, O_RMS, O_MED, O_N };
-
-/* The row's curve: estimator@normals quantity surface rho, plus the sampler and
- * noise when the table has those columns and they are not the defaults.          */
-static void ord_key(char *key, size_t cap, char **f, const colref *c, int samp, int noise, int sigma, int pw)
-{
-    int k = strcmp(f[c[O_SRC].at], "-") == 0
-                ? snprintf(key, cap, "%s %s %s rho=%s", f[c[O_EST].at], f[c[O_Q].at], f[c[O_SURF].at], f[c[O_RHO].at])
-                : snprintf(key, cap, "%s@%s %s %s rho=%s", f[c[O_EST].at], f[c[O_SRC].at], f[c[O_Q].at],
-                           f[c[O_SURF].at], f[c[O_RHO].at]);
-    size_t len = k > 0 ? (size_t) k : 0;
-    if (samp >= 0 && strcmp(f[samp], "grid") != 0 && len < cap)
-        len += (size_t) snprintf(key + len, cap - len, " %s", f[samp]);
-    if (noise >= 0 && strcmp(f[noise], "none") != 0 && len < cap)
-        snprintf(key + len, cap - len, " %s sigma=%s p=%s", f[noise], sigma >= 0 ? f[sigma] : "?",
-                 pw >= 0 ? f[pw] : "?");
-}
-
-static int read_orders(FILE *fp, const char *table, ord_row **rows, size_t *nrow, int *has_all)
-{
-    char line[8192], *f[NCOL];
-    if (!read_header(fp, line, sizeof line))
-        HX_ERROR(HX_EINVAL, "%s: empty table", table);
-    int nh = run_split_tabs(line, f, NCOL);
-    colref c[O_N] = {{"estimator", 0}, {"normals", 0}, {"quantity", 0}, {"surface", 0}, {"rho", 0},
-                     {"h", 0}, {"seed", 0}, {"rms", 0}, {"median", 0}};
-    if (find_cols(f, nh, c, O_N, table))
-        return HX_EINVAL;
-    int samp = run_col(f, nh, "sampler"), noise = run_col(f, nh, "noise"), sigma = run_col(f, nh, "sigma"),
-        pw = run_col(f, nh, "noise_power");
-    size_t cap = 0;
-    *nrow = 0;
-    *has_all = 0;
-    for (int lineno = 2; fgets(line, sizeof line, fp); lineno++) {
-        if (line[0] == '#')
+    double *e = scratch ? scratch : hx_alloc(n ? n : 1, sizeof *e, "errors");
+    if (!e)
+        return HX_ENOMEM;
+    size_t ne = 0, nf_b = 0, skipped = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (vflag[i] == MESH_BOUNDARY && !isfinite(est[i]))
+            nf_b++;
+        if (use ? !use[i] : vflag[i] != 0)
             continue;
-        if (run_split_tabs(line, f, NCOL) != nh)
-            HX_ERROR(HX_EINVAL, "%s:%d: row does not have the header's %d fields", table, lineno, nh);
-        if (*nrow == cap) {
-            cap = cap ? 2 * cap : 1024;
-            ord_row *nr = realloc(*rows, cap * sizeof *nr);
-            if (!nr)
-                HX_ERROR(HX_ENOMEM, "out of memory reading %s", table);
-            *rows = nr;
+        if (r->quantity == Q_THETA && umbilic && umbilic[i]) {
+            skipped++;
+            continue;
         }
-        ord_row *r = &(*rows)[(*nrow)++];
-        ord_key(r->key, sizeof r->key, f, c, samp, noise, sigma, pw);
-        snprintf(r->seed, sizeof r->seed, "%s", f[c[O_SEED].at]);
-        r->h = strtod(f[c[O_H].at], NULL);
-        r->rms = strtod(f[c[O_RMS].at], NULL);
-        r->median = strtod(f[c[O_MED].at], NULL);
-        *has_all |= strcmp(r->seed, "all") == 0;
+        e[ne++] = err[i];
+    }
+    met_stats st;
+    met_compute(e, ne, &st);
+    fprintf(out,
+            "%s\t%s\t%s\t%s\t%g\t%.9g\t%zu\t%zu\t%s\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%zu\t%zu\t%zu\t%.6f\t%.6f\t%d",
+            r->estimator, r->normals, run_quantity_name(r->quantity), r->surface, r->rho, r->h, r->vertices, st.n,
+            r->seed, st.rms, st.mean, st.max, st.median, st.p99, st.nonfinite, nf_b, skipped, r->seconds,
+            1e6 * r->seconds / (double) r->vertices, r->threads);
+    fprintf(out, "\t%s\t%s\t%g\t%g\t%.6g\t%.4f\t%.4f\t%d\t%d\n", r->sampler, r->noise, r->sigma, r->power,
+            r->spacing, r->q.min_angle, r->q.max_angle, r->q.valence_min, r->q.valence_max);
+    if (!scratch)
+        free(e);
+    return HX_OK;
+}
+
+/* Growing arrays of doubles and bytes (pooled over the seeds of a size). */
+typedef struct {
+    double *est, *err;
+    unsigned char *vflag, *use, *umb;
+    float *angle;
+    size_t n, cap;
+} pool;
+
+static int pool_room(pool *p, size_t more)
+{
+    if (p->n + more <= p->cap)
+        return HX_OK;
+    size_t cap = 2 * (p->n + more);
+    double *a = realloc(p->est, cap * sizeof *a);
+    if (a)
+        p->est = a;
+    double *b = a ? realloc(p->err, cap * sizeof *b) : NULL;
+    if (b)
+        p->err = b;
+    unsigned char *c = b ? realloc(p->vflag, cap) : NULL;
+    if (c)
+        p->vflag = c;
+    unsigned char *d = c ? realloc(p->use, cap) : NULL;
+    if (d)
+        p->use = d;
+    unsigned char *e = d ? realloc(p->umb, cap) : NULL;
+    if (e)
+        p->umb = e;
+    float *f = e ? realloc(p->angle, cap * sizeof *f) : NULL;
+    if (f)
+        p->angle = f;
+    if (!f)
+        HX_ERROR(HX_ENOMEM, "out of memory pooling errors");
+    p->cap = cap;
+    return HX_OK;
+}
+
+static void pool_free(pool *p)
+{
+    free(p->est), free(p->err), free(p->vflag), free(p->use), free(p->umb), free(p->angle);
+    memset(p, 0, sizeof *p);
+}
+
+/* What the table code holds for one cell while it reads it. */
+typedef struct {
+    const run_exp *x;
+    const run_cell_src *c;
+    store_head h;
+    FILE *rows, *hist, *angle;
+    const unsigned char *common;  /* the common mask of every mesh, concatenated */
+    size_t common_at;
+    pool pools[Q_COUNT];
+    size_t pool_vertices;
+    double pool_secs, pool_spacing;
+    mesh_qual pool_q;
+    double *scratch;
+    size_t scratch_n;
+} cell_read;
+
+/* The mask of the study's measure on mesh sm of a cell. */
+static void measure_mask(const cell_read *cr, const store_mesh *sm, unsigned char *use)
+{
+    for (size_t i = 0; i < sm->nv; i++) {
+        int interior = (sm->flags[i] & STORE_VFLAG) == 0;
+        switch (cr->x->measure) {
+        case RUN_MEASURE_INTERIOR: use[i] = (unsigned char) interior; break;
+        case RUN_MEASURE_COMPLETE: use[i] = (unsigned char) (interior && (sm->flags[i] & STORE_COMPLETE)); break;
+        default: use[i] = cr->common[cr->common_at + i]; break;
+        }
+    }
+}
+
+/* Histogram of the estimates of quantity q at measured vertices; the outer bins
+ * also count everything beyond them (paper, Fig. 4 bottom).                      */
+static void write_hist(const cell_read *cr, const store_mesh *sm, int q, const unsigned char *use, const char *seed)
+{
+    const run_exp *x = cr->x;
+    gsl_histogram *g = gsl_histogram_alloc((size_t) x->hist_bins);
+    gsl_histogram_set_ranges_uniform(g, x->hist_lo, x->hist_hi);
+    double eps = 1e-12 * (x->hist_hi - x->hist_lo);
+    for (size_t i = 0; i < sm->nv; i++) {
+        double v = sm->est[q][i];
+        if (!use[i] || !isfinite(v))
+            continue;
+        v = fmin(fmax(v, x->hist_lo), x->hist_hi - eps);
+        gsl_histogram_increment(g, v);
+    }
+    for (size_t b = 0; b < g->n; b++)
+        fprintf(cr->hist, "%s\t%s\t%s\t%s\t%g\t%.9g\t%s\t%.9g\t%.9g\t%.0f\n", cr->h.name, cr->h.source,
+                run_quantity_name(q), sm->surface, sm->rho, sm->h, seed, g->range[b], g->range[b + 1], g->bin[b]);
+    gsl_histogram_free(g);
+}
+
+const char run_angle_header[] = "estimator\tnormals\tquantity\tsurface\tsampler\trho\tsigma\tnoise_power\th\tseed\t"
+                                "angle_lo\tangle_hi\tvertices\tnonfinite\trms\tmedian\tp99\tmax";
+
+/* The angle table of one (cell, quantity, size): measured vertices binned by the
+ * smallest triangle angle at the vertex; per bin the count, the non-finite count
+ * and the rms, median, p99 and max of the finite errors.                         */
+static int write_angle(cell_read *cr, const store_mesh *sm, int q, const pool *p, const char *seed)
+{
+    const run_exp *x = cr->x;
+    double w = (x->angle_hi - x->angle_lo) / x->angle_bins;
+    for (int b = 0; b < x->angle_bins; b++) {
+        double lo = x->angle_lo + b * w, hi = b + 1 == x->angle_bins ? x->angle_hi : lo + w;
+        size_t ne = 0;
+        for (size_t i = 0; i < p->n; i++) {
+            double a = p->angle[i];
+            int in = a >= lo && (a < hi || (b + 1 == x->angle_bins && a <= hi));
+            if (in && p->use[i] && !(q == Q_THETA && p->umb[i]))
+                cr->scratch[ne++] = p->err[i];
+        }
+        met_stats st;
+        met_compute(cr->scratch, ne, &st);
+        fprintf(cr->angle, "%s\t%s\t%s\t%s\t%s\t%g\t%g\t%g\t%.9g\t%s\t%g\t%g\t%zu\t%zu\t%.6e\t%.6e\t%.6e\t%.6e\n",
+                cr->h.name, cr->h.source, run_quantity_name(q), sm->surface, sm->sampler, sm->rho, sm->sigma,
+                sm->power, sm->h, seed, lo, hi, st.n, st.nonfinite, st.rms, st.median, st.p99, st.max);
     }
     return HX_OK;
 }
 
-int run_orders(const char *table, FILE *out)
+static int scratch_room(cell_read *cr, size_t n)
 {
-    FILE *fp = fopen(table, "r");
-    if (!fp)
-        HX_ERROR(HX_EIO, "cannot read table %s: %s", table, strerror(errno));
-    int rc = run_orders_fp(fp, table, out);
-    fclose(fp);
+    if (n <= cr->scratch_n)
+        return HX_OK;
+    free(cr->scratch);
+    cr->scratch_n = 0;
+    cr->scratch = hx_alloc(n, sizeof *cr->scratch, "errors");
+    if (!cr->scratch)
+        return HX_ENOMEM;
+    cr->scratch_n = n;
+    return HX_OK;
+}
+
+/* The rows of one mesh of a cell (and its pooled rows after the last seed). */
+static int cell_mesh_rows(cell_read *cr, const store_mesh *sm, unsigned char *use, unsigned char *umb)
+{
+    const run_exp *x = cr->x;
+    char seed[32];
+    snprintf(seed, sizeof seed, "%lu", sm->seed);
+    measure_mask(cr, sm, use);
+    unsigned char *vflag = umb + sm->nv;
+    for (size_t i = 0; i < sm->nv; i++) {
+        umb[i] = (sm->flags[i] & STORE_UMBILIC) != 0;
+        vflag[i] = sm->flags[i] & STORE_VFLAG;
+    }
+    double secs = cr->c->secs[sm->index];
+    if (sm->seed_index == 0) {
+        cr->pool_vertices = 0;
+        cr->pool_secs = cr->pool_spacing = 0.0;
+        cr->pool_q = sm->q;
+        for (int q = 0; q < Q_COUNT; q++)
+            cr->pools[q].n = 0;
+    } else {
+        cr->pool_q.min_angle = fmin(cr->pool_q.min_angle, sm->q.min_angle);
+        cr->pool_q.max_angle = fmax(cr->pool_q.max_angle, sm->q.max_angle);
+        if (sm->q.valence_min < cr->pool_q.valence_min)
+            cr->pool_q.valence_min = sm->q.valence_min;
+        if (sm->q.valence_max > cr->pool_q.valence_max)
+            cr->pool_q.valence_max = sm->q.valence_max;
+    }
+    cr->pool_vertices += sm->nv;
+    cr->pool_secs += secs;
+    cr->pool_spacing += sm->spacing / sm->nseed;
+    int last = sm->seed_index + 1 == sm->nseed, rc = HX_OK, first_q = 1;
+    if (scratch_room(cr, sm->nv))
+        return HX_ENOMEM;
+    run_row_meta meta = {cr->h.name, cr->h.source, sm->surface, sm->sampler, sm->noise, seed,
+                         run_measure_name(x->measure), 0, sm->rho, sm->h, sm->sigma, sm->power, sm->spacing, secs,
+                         cr->c->threads, sm->nv, sm->q};
+    for (int q = 0; q < Q_COUNT && !rc; q++) {
+        if (!(cr->h.quantities & (1u << q)))
+            continue;
+        meta.quantity = q;
+        if (cr->hist && first_q)
+            write_hist(cr, sm, q, use, seed);
+        first_q = 0;
+        rc = run_row_from_errors(cr->rows, &meta, sm->nv, sm->est[q], sm->err[q], vflag, use, umb, cr->scratch);
+        pool *p = &cr->pools[q];
+        if (rc || (sm->nseed == 1 && !cr->angle))
+            continue;
+        if ((rc = pool_room(p, sm->nv)) != HX_OK)
+            break;
+        memcpy(p->est + p->n, sm->est[q], sm->nv * sizeof(double));
+        memcpy(p->err + p->n, sm->err[q], sm->nv * sizeof(double));
+        memcpy(p->vflag + p->n, vflag, sm->nv);
+        memcpy(p->use + p->n, use, sm->nv);
+        memcpy(p->umb + p->n, umb, sm->nv);
+        memcpy(p->angle + p->n, sm->min_angle, sm->nv * sizeof(float));
+        p->n += sm->nv;
+    }
+    if (rc || !last)
+        return rc;
+    /* Seed "all": every seed of this size pooled. */
+    run_row_meta pm = {cr->h.name, cr->h.source, sm->surface, sm->sampler, sm->noise, "all",
+                       run_measure_name(x->measure), 0, sm->rho, sm->h, sm->sigma, sm->power, cr->pool_spacing,
+                       cr->pool_secs / sm->nseed, cr->c->threads, cr->pool_vertices / sm->nseed, cr->pool_q};
+    for (int q = 0; q < Q_COUNT && !rc; q++) {
+        if (!(cr->h.quantities & (1u << q)))
+            continue;
+        pool *p = &cr->pools[q];
+        if ((rc = scratch_room(cr, p->n)) != HX_OK)
+            break;
+        pm.quantity = q;
+        if (sm->nseed > 1)
+            rc = run_row_from_errors(cr->rows, &pm, p->n, p->est, p->err, p->vflag, p->use, p->umb, cr->scratch);
+        if (!rc && cr->angle)
+            rc = write_angle(cr, sm, q, p, sm->nseed > 1 ? "all" : seed);
+    }
     return rc;
 }
 
-int run_orders_fp(FILE *fp, const char *table, FILE *out)
+/* Check a cell's header against the study. */
+static int cell_check(const run_exp *x, const store_reader *r, uint32_t nmesh)
 {
-    ord_row *rows = NULL;
-    size_t nrow = 0;
-    int has_all = 0;
-    int rc = read_orders(fp, table, &rows, &nrow, &has_all);
-    char *done = rc ? NULL : calloc(nrow + 1, 1);
-    double *buf = rc ? NULL : malloc(3 * (nrow + 1) * sizeof *buf);
-    if (!rc && (!done || !buf))
-        rc = HX_ENOMEM;
-    const char *base = strrchr(table, '/');
-    base = base ? base + 1 : table;
-    int printed = 0;
-    for (size_t r = 0; r < nrow && !rc; r++) {
-        if (done[r])
-            continue;
-        double *hs = buf, *rm = buf + nrow, *md = buf + 2 * nrow;
-        size_t n = 0;
-        const char *seed0 = has_all ? "all" : rows[r].seed;
-        for (size_t s = r; s < nrow; s++) {
-            if (strcmp(rows[s].key, rows[r].key) != 0)
-                continue;
-            done[s] = 1;
-            if (strcmp(rows[s].seed, seed0) != 0)
-                continue;
-            hs[n] = rows[s].h;
-            rm[n] = rows[s].rms;
-            md[n] = rows[s].median;
-            n++;
+    int found = 0;
+    for (int i = 0; i < x->nspec && !found; i++)
+        found = strcmp(x->spec_text[i], r->h.spec) == 0 || strcmp(x->spec[i].label, r->h.label) == 0;
+    if (strcmp(r->h.study, x->name) != 0 || !found)
+        HX_ERROR(HX_EINVAL, "%s: a cell of study %s, spec %s: not a cell of %s; rebuild it: rm %s, then make reproduce",
+                 r->name, r->h.study, r->h.spec, x->path, r->name);
+    if (r->h.nmesh != nmesh)
+        HX_ERROR(HX_EINVAL, "%s: %u meshes, study %s has %u; rebuild it: rm %s, then make reproduce", r->name,
+                 r->h.nmesh, x->path, nmesh, r->name);
+    return HX_OK;
+}
+
+/* The common mask of every mesh of the study: complete support for every cell and
+ * every stored estimate finite, concatenated over the meshes in order.  The cells'
+ * streams are read once, side by side, and rewound.                             */
+static int common_masks(const run_exp *x, int ncell, const run_cell_src *c, uint32_t nmesh, unsigned char **out)
+{
+    store_reader *r = calloc((size_t) ncell, sizeof *r);
+    store_mesh *sm = calloc((size_t) ncell, sizeof *sm);
+    unsigned char *all = NULL;
+    size_t total = 0, cap = 0;
+    int rc = r && sm ? HX_OK : HX_ENOMEM;
+    if (rc)
+        HX_REPORT(rc, "out of memory reading cells");
+    for (int k = 0; k < ncell && !rc; k++)
+        if (!(rc = store_open_fp(&r[k], c[k].fp, c[k].name)))
+            rc = cell_check(x, &r[k], nmesh);
+    for (uint32_t mi = 0; mi < nmesh && !rc; mi++) {
+        for (int k = 0; k < ncell && !rc; k++)
+            rc = store_next_mesh(&r[k], &sm[k]);
+        if (rc)
+            break;
+        size_t nv = sm[0].nv;
+        for (int k = 1; k < ncell && !rc; k++)
+            if (sm[k].nv != nv)
+                HX_REPORT(rc = HX_EINVAL, "%s and %s: mesh %u has %zu and %zu vertices (cells of different runs; "
+                          "rebuild them: make reproduce)", c[0].name, c[k].name, mi + 1, nv, sm[k].nv);
+        if (rc)
+            break;
+        if (total + nv > cap) {
+            cap = 2 * (total + nv);
+            unsigned char *na = realloc(all, cap);
+            if (!na) {
+                HX_REPORT(rc = HX_ENOMEM, "out of memory for the common mask");
+                break;
+            }
+            all = na;
         }
-        if (n < 2)
-            continue;
-        size_t k1, k2;
-        double o1 = met_order(hs, rm, n, &k1), o2 = met_order(hs, md, n, &k2);
-        if (!printed++)
-            fprintf(out, "%s: convergence orders (slope of log error against log h)\n", base);
-        fprintf(out, "  %-46s rms %6.2f   median %6.2f   (%zu sizes)\n", rows[r].key, o1, o2, n);
+        unsigned char *m = all + total;
+        for (size_t i = 0; i < nv; i++)
+            m[i] = (sm[0].flags[i] & STORE_VFLAG) == 0;
+        for (int k = 0; k < ncell; k++)
+            for (size_t i = 0; i < nv; i++) {
+                int ok = (sm[k].flags[i] & STORE_COMPLETE) != 0;
+                for (int q = 0; q < Q_COUNT && ok; q++)
+                    if (r[k].h.quantities & (1u << q))
+                        ok = isfinite(sm[k].est[q][i]) && isfinite(sm[k].err[q][i]);
+                m[i] &= (unsigned char) ok;
+            }
+        total += nv;
     }
-    free(done);
-    free(buf);
-    free(rows);
-    if (rc == HX_ENOMEM)
-        HX_ERROR(HX_ENOMEM, "out of memory fitting orders of %s", table);
+    for (int k = 0; k < ncell; k++) {
+        if (sm)
+            store_mesh_free(&sm[k]);
+        rewind(c[k].fp);
+    }
+    free(r);
+    free(sm);
+    if (rc)
+        free(all);
+    else
+        *out = all;
+    return rc;
+}
+
+int run_rows_from_stores(const run_exp *x, int ncell, const run_cell_src *c, FILE *rows, FILE *hist, FILE *angle)
+{
+    uint32_t nmesh = (uint32_t) (x->nsurf * x->nsamp * x->nrho * x->nsigma * x->npower * x->nsize * x->nseed);
+    unsigned char *common = NULL;
+    if (x->measure == RUN_MEASURE_COMMON && common_masks(x, ncell, c, nmesh, &common))
+        return HX_EINVAL;
+    fprintf(rows, "%s\n", run_header);
+    if (hist)
+        fprintf(hist, "%s\n", run_hist_header);
+    if (angle)
+        fprintf(angle, "%s\n", run_angle_header);
+    int rc = HX_OK;
+    unsigned char *use = NULL, *umb = NULL;
+    size_t cap = 0;
+    store_mesh sm;
+    memset(&sm, 0, sizeof sm);
+    for (int k = 0; k < ncell && !rc; k++) {
+        cell_read cr;
+        memset(&cr, 0, sizeof cr);
+        cr.x = x;
+        cr.c = &c[k];
+        cr.rows = rows;
+        cr.hist = hist;
+        cr.angle = angle;
+        cr.common = common;
+        store_reader r;
+        if ((rc = store_open_fp(&r, c[k].fp, c[k].name)) || (rc = cell_check(x, &r, nmesh)))
+            break;
+        cr.h = r.h;
+        for (uint32_t mi = 0; mi < nmesh && !rc; mi++) {
+            if ((rc = store_next_mesh(&r, &sm)))
+                break;
+            if (sm.nv > cap) {
+                free(use);
+                free(umb);
+                cap = sm.nv;
+                use = hx_alloc(cap, 1, "masks");
+                umb = hx_alloc(2 * cap, 1, "masks");
+                if (!use || !umb) {
+                    rc = HX_ENOMEM;
+                    break;
+                }
+            }
+            rc = cell_mesh_rows(&cr, &sm, use, umb);
+            cr.common_at += sm.nv;
+        }
+        for (int q = 0; q < Q_COUNT; q++)
+            pool_free(&cr.pools[q]);
+        free(cr.scratch);
+    }
+    store_mesh_free(&sm);
+    free(use);
+    free(umb);
+    free(common);
+    if (!rc && (ferror(rows) || (hist && ferror(hist)) || (angle && ferror(angle))))
+        HX_REPORT(rc = HX_EIO, "write error on a table");
+    return rc;
+}
+
+int run_table(const run_exp *x, int ncell, char **cells, FILE *out, FILE *side, FILE *angle)
+{
+    FILE *rows = x->layout == RUN_LAYOUT_LONG ? out : side;
+    FILE *tmp = NULL, *hist = x->layout == RUN_LAYOUT_HISTOGRAM && x->hist_bins > 0 ? out : NULL;
+    if (x->layout == RUN_LAYOUT_HISTOGRAM && x->hist_bins == 0)
+        HX_ERROR(HX_EINVAL, "%s: layout histogram needs the key histogram", x->path);
+    if (x->layout == RUN_LAYOUT_SUMMARY || !rows) {
+        tmp = tmpfile();
+        if (!tmp)
+            HX_ERROR(HX_EIO, "cannot create a temporary file: %s", strerror(errno));
+    }
+    run_cell_src *src = calloc((size_t) (ncell ? ncell : 1), sizeof *src);
+    double **secs = calloc((size_t) (ncell ? ncell : 1), sizeof *secs);
+    uint32_t nmesh = (uint32_t) (x->nsurf * x->nsamp * x->nrho * x->nsigma * x->npower * x->nsize * x->nseed);
+    int rc = src && secs ? HX_OK : HX_ENOMEM;
+    if (rc)
+        HX_REPORT(rc, "out of memory");
+    for (int k = 0; k < ncell && !rc; k++) {
+        char tp[1100];
+        snprintf(tp, sizeof tp, "%s.time", cells[k]);
+        src[k].name = cells[k];
+        src[k].fp = fopen(cells[k], "rb");
+        if (!src[k].fp)
+            HX_REPORT(rc = HX_EIO, "cannot read the cell %s: %s", cells[k], strerror(errno));
+        else
+            rc = store_read_time(tp, nmesh, &src[k].threads, &secs[k]);
+        src[k].secs = secs[k];
+    }
+    /* Every published table starts with its provenance (commit, compiler and flags,
+     * GSL, date; provenance.h), a '#' line that every reader skips.             */
+    FILE *pub[4] = {out, side, angle, hist};
+    for (int k = 0; k < 4 && !rc; k++)
+        if (pub[k] && pub[k] != tmp && (k == 0 || pub[k] != out))
+            prov_fprint(pub[k], "# provenance: ");
+    if (!rc)
+        rc = run_rows_from_stores(x, ncell, src, tmp ? tmp : rows, hist, angle);
+    if (!rc && x->layout == RUN_LAYOUT_SUMMARY) {
+        if (side) {
+            rewind(tmp);
+            char buf[1 << 15];
+            size_t n;
+            while ((n = fread(buf, 1, sizeof buf, tmp)) > 0)
+                fwrite(buf, 1, n, side);
+        }
+        rc = write_summary(tmp, out);
+    }
+    for (int k = 0; k < ncell; k++) {
+        if (src && src[k].fp)
+            fclose(src[k].fp);
+        if (secs)
+            free(secs[k]);
+    }
+    free(src);
+    free(secs);
+    if (tmp)
+        fclose(tmp);
     return rc;
 }

@@ -376,7 +376,11 @@ static void test_write_errors(void)
     char *study_full[] = {"harness", "study", "--surface", "expgraph", "--estimators", "tangent",
                           "--h", "0.2", "--quiet", "-o", "/dev/full"};
     CHECK(cli_silent(ARGC(study_full), study_full) == 1 && HAS("/dev/full"));
-    char *table_full[] = {"harness", "table", "--study", e, "-o", "/dev/full", tab};
+    char wcell[512];   /* a cell (per-vertex store) for table */
+    tpath(wcell, "w.cell");
+    char *mkcell[] = {"harness", "run", e, "--quiet", "--cell", wcell};
+    CHECK(cli_silent(ARGC(mkcell), mkcell) == 0);
+    char *table_full[] = {"harness", "table", "--study", e, "-o", "/dev/full", wcell};
     CHECK(cli_silent(ARGC(table_full), table_full) == 1 && HAS("/dev/full"));
 
     /* An output that is an input: refused, naming both, nothing changed. */

@@ -45,6 +45,10 @@ static void compare(FILE *fp, const char *ref)
     char msg[1024] = "";
     while (ok) {
         char *ga = fgets(la, sizeof la, fp), *gb = fgets(lb, sizeof lb, rf);
+        while (ga && la[0] == '#') /* provenance and other comments */
+            ga = fgets(la, sizeof la, fp);
+        while (gb && lb[0] == '#')
+            gb = fgets(lb, sizeof lb, rf);
         if (!ga || !gb) {
             if (ga || gb) {
                 snprintf(msg, sizeof msg, "%s: %s has more rows than the fresh run (row %d)", ref,
@@ -119,27 +123,28 @@ void test_regress(void)
             hxt_fail_msg(__FILE__, __LINE__, "a reference table has no parsable experiment");
             continue;
         }
-        /* One cell per estimator, in the study's order, as make builds them. */
-        char cells_buf[RUN_MAX][64], hist[700];
+        /* One cell per estimator, in the study's order, as make builds them: its
+         * per-vertex store and CELL.time, then the table from the stores.       */
+        char cells_buf[RUN_MAX][64], tpath[700];
         char *cells[RUN_MAX];
         int rc = HX_OK, ncell = 0;
         for (int k = 0; k < x.nspec && rc == HX_OK; k++) {
             snprintf(cells_buf[k], sizeof cells_buf[k], "/tmp/hx-regress-XXXXXX");
             int fd = mkstemp(cells_buf[k]);
-            FILE *rows = fd >= 0 ? fdopen(fd, "w+") : NULL;
+            FILE *store = fd >= 0 ? fdopen(fd, "w+") : NULL;
             cells[ncell++] = cells_buf[k];
-            snprintf(hist, sizeof hist, "%.60s.hist", cells_buf[k]);
-            FILE *hf = x.hist_bins > 0 ? fopen(hist, "w") : NULL;
-            run_sinks sk = {rows, hf, NULL};
-            rc = rows ? run_study(&x, x.spec_text[k], &sk, 0) : HX_EIO;
-            if (rows)
-                fclose(rows);
-            if (hf)
-                fclose(hf);
+            snprintf(tpath, sizeof tpath, "%.60s.time", cells_buf[k]);
+            FILE *tf = fopen(tpath, "w");
+            run_cell_sinks ck = {store, tf, cells_buf[k]};
+            rc = store && tf ? run_cell_mon(&x, x.spec_text[k], &ck, NULL) : HX_EIO;
+            if (store)
+                fclose(store);
+            if (tf)
+                fclose(tf);
         }
         FILE *table = tmpfile(), *side = tmpfile();
         if (rc == HX_OK)
-            rc = run_table(&x, ncell, cells, table, side);
+            rc = run_table(&x, ncell, cells, table, side, NULL);
         CHECK(rc == HX_OK);
         if (rc == HX_OK) {
             rewind(table);
@@ -148,9 +153,9 @@ void test_regress(void)
         fclose(table);
         fclose(side);
         for (int k = 0; k < ncell; k++) {
-            snprintf(hist, sizeof hist, "%.60s.hist", cells_buf[k]);
+            snprintf(tpath, sizeof tpath, "%.60s.time", cells_buf[k]);
             remove(cells[k]);
-            remove(hist);
+            remove(tpath);
         }
     }
     globfree(&g);

@@ -456,7 +456,7 @@ hcase list-bad 2 "unknown category 'colours'" "\$H list colours"
 # ---- 3. disk full -----------------------------------------------------------------------
 hcase full-run-o 1 "cannot write /dev/full: No space left on device" "\$H run E.exp --quiet -o /dev/full"
 hcase full-run-cell 1 "/dev/full: No space left on device" "\$H run E.exp --only tangent --quiet --cell /dev/full"
-PRE='rm cell.cell.vtx && ln -s /dev/full cell.cell.vtx' hcase full-run-vtx 1 "cell.cell.vtx|No space left" "\$H run Hs.exp --only tangent@exact --quiet --cell cell.cell"
+ALLOW='cell.cell cell.cell.time' PRE='rm cell.cell.vtx && ln -s /dev/full cell.cell.vtx' hcase full-dump-vtx 1 "cell.cell.vtx|No space left" "\$H run Hs.exp --only tangent@exact --quiet --cell cell.cell && \$H dump cell.cell -o cell.cell.vtx"
 hcase full-study-o 1 "/dev/full|No space left" "$ST --h 0.2 -o /dev/full"
 hcase full-export 1 "cannot write /dev/full: No space left" "\$H export --surface torus --grid 12x10 --quiet -o /dev/full"
 hcase full-export-off 1 "cannot write /dev/full: No space left" "\$H export --surface torus --grid 12x10 --quiet --format off -o /dev/full"
@@ -493,7 +493,7 @@ ALLOW='missing-target.tsv' POST='[ -L dangling.tsv ] && [ "$(wc -l < missing-tar
 ALLOW='out.ply out.tsv' POST='head -c 3 out.ply | grep -q ply && head -n 1 out.tsv | grep -q ^vertex' \
     hcase eval-both 0 '' "\$H eval --mesh t.ply --estimators jet3 --quiet -o out.ply --tsv out.tsv"
 ALLOW='cell.cell cell.cell.hist cell.cell.vtx cell.cell.time' POST='[ -s cell.cell ] && [ -s cell.cell.vtx ]' \
-    hcase cell-group 0 '' "\$H run Hs.exp --only tangent@exact --quiet --cell cell.cell"
+    hcase cell-group 0 '' "\$H run Hs.exp --only tangent@exact --quiet --cell cell.cell && \$H dump cell.cell -o cell.cell.vtx"
 # (only where an unprivileged user can run the harness here: root with setpriv)
 setpriv --reuid=65534 --regid=65534 --clear-groups "$H" --version >/dev/null 2>&1 && hcase readonly-dir 1 "rodir/x.tsv|Permission denied" "mkdir rodir && chmod 555 rodir && setpriv --reuid=65534 --regid=65534 --clear-groups \$H run \$PWD/E.exp --quiet -o rodir/x.tsv; rc=\$?; chmod 755 rodir; rmdir rodir; exit \$rc"
 hcase missing-dir 1 "no/such/dir/x.tsv: No such file or directory" "\$H run E.exp --quiet -o no/such/dir/x.tsv"

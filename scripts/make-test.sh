@@ -10,6 +10,8 @@
 #    2. a second make runs nothing
 #    3. adding an estimator to the estimators line runs only the new cell
 #    4. editing title runs no cell and no table, only the figure
+#       (and, after 9, measure = common runs no cell, only the table, whose
+#       measured counts agree across estimators)
 #    5. touching one estimator's source reruns only its cells
 #    6. touching harness/cli.c reruns no cell (the harness relinks, the plan is
 #       remade, no stamp changes)
@@ -90,7 +92,7 @@ mk "1 fresh"
 expect "1 fresh" "mt/cotan_mixed mt/tangent"
 has "1 fresh" "harness plan"
 has "1 fresh" "harness table"
-has "1 fresh" "gnuplot"
+has "1 fresh" "harness plot"
 [ -f results/mt.png ] && [ -f results/mt.tsv ] || fail "1 fresh: no results/mt.tsv or results/mt.png"
 [ -f results/cells/mt/tangent.key ] || fail "1 fresh: no key stamp results/cells/mt/tangent.key"
 
@@ -111,7 +113,7 @@ study "tangent cotan_mixed stable_mean" "make-test B, a new title"
 mk "4 title"
 expect "4 title" ""
 hasnt "4 title" "harness table"
-has "4 title" "gnuplot"
+has "4 title" "harness plot"
 has "4 title" "make-test B, a new title"
 
 # 5 ---------------------------------------------------------------------------------
@@ -133,7 +135,7 @@ study "tangent,cotan_mixed,stable_mean,tangent@normal_max" "make-test B, a new t
 mk "7 commas"
 expect "7 commas" "mt/tangent@normal_max"
 [ -f results/cells/mt/tangent@normal_max.cell ] || fail "7 commas: no results/cells/mt/tangent@normal_max.cell"
-[ "$(cut -f 1,2 results/mt.tsv | sort -u | grep -c -v estimator)" -eq 4 ] ||
+[ "$(grep -v '^#' results/mt.tsv | cut -f 1,2 | sort -u | grep -c -v estimator)" -eq 4 ] ||
     fail "7 commas: the table does not hold the four estimators"
 
 # 8 ---------------------------------------------------------------------------------
@@ -149,6 +151,15 @@ expect "9 cosmetic edit" ""
 study "tangent cotan_mixed stable_mean tangent@normal_max" "make-test B, a new title" "rho        = 0.25"
 mk "9 rho"
 expect "9 rho" "mt/cotan_mixed mt/stable_mean mt/tangent mt/tangent@normal_max"
+# a mask is computed from the stores: measure = common rebuilds the table, no cell,
+# and gives every estimator the same measured count on each mesh
+echo "measure    = common" >>experiments/mt.exp
+mk "9 measure"
+expect "9 measure" ""
+has "9 measure" "harness table"
+n=$(awk -F'\t' '/^#/ { next } !c { for (i = 1; i <= NF; i++) if ($i == "measured") c = i; next }
+    { k = $6 " " $9; if (k in m && m[k] != $c) bad = 1; m[k] = $c } END { print bad ? "differ" : "same" }' results/mt.tsv)
+[ "$n" = same ] || fail "9 measure: measure = common gave different measured counts per mesh"
 
 # 10 --------------------------------------------------------------------------------
 printf 'surface = torus\ngrid = 9x9 17x17\nestimators = cotan_mixed\nquantities = H\n' >experiments/mt2.exp
