@@ -10,7 +10,8 @@
  * valence-6 grids in general (Xu 2006; Meyer et al. 2003 Sec. 3.3), so K is biased
  * even there; measured by the harness (results/REPORT.md).
  * Interior vertices only: boundary, non-manifold and degenerate fans give NaN.
- * Angle sum: harness/cotan.h (cotan_vertex_angles, one atan2 per vertex).
+ * Angle sum: harness/cotan.h (cotan_vertex_angles, one atan2 per vertex); A_bary:
+ * harness/mesh.h (mesh_need_bary_area, computed once per mesh).
  * The vtkCurvatures class documentation (Gaussian curvature: "the angle deficit
  * divided by one third of the sum of the surrounding face areas"); Meyer, Desbrun,
  * Schroeder, Barr 2003 (angle deficit).                                              */
@@ -24,6 +25,11 @@ static int angle_defect_barycentric_compute(const mesh *m, const double *n, cons
 {
     (void) par;
     (void) n;
+    /* A_bary from the mesh's shared cache (mesh_need_bary_area: face areas / 3
+     * summed in face order; for an interior vertex that is the (1/6) sum above). */
+    const double *bary = mesh_need_bary_area(m);
+    if (!bary)
+        return HX_ENOMEM;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++) {
         cotan_sums c;
@@ -31,15 +37,7 @@ static int angle_defect_barycentric_compute(const mesh *m, const double *n, cons
         out->K[i] = (double) NAN;
         if (cotan_vertex_angles(m, (size_t) i, &c, &sum) != 0)
             continue;
-        const int *r = m->ring + m->ring_off[i];
-        int deg = mesh_ring_len(m, (size_t) i);
-        vec3 P = v3_load(m->x + 3 * i);
-        double twice = 0.0;
-        for (int j = 0; j < deg; j++) {
-            vec3 a = v3_sub(v3_load(m->x + 3 * r[j]), P), b = v3_sub(v3_load(m->x + 3 * r[(j + 1) % deg]), P);
-            twice += v3_norm(v3_cross(a, b));
-        }
-        double A = twice / 6.0;
+        double A = bary[i];
         if (A > 0.0)
             out->K[i] = (2.0 * HX_PI - sum) / A;
     }

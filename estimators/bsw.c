@@ -96,23 +96,14 @@ static void bsw_vertex(const void *ctx, void *scratch, size_t i)
 static int bsw_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) n;
-    double *area = hx_alloc(m->nv > 0 ? m->nv : 1, sizeof *area, "bsw areas");
+    /* Barycentric areas, a third of each face's area to each of its vertices: the
+     * mesh's shared cache (mesh_need_bary_area, harness/mesh.h).              */
+    const double *area = mesh_need_bary_area(m);
     if (!area)
         return HX_ENOMEM;
-    /* Barycentric areas: a third of each face's area to each of its vertices. */
-    for (size_t v = 0; v < m->nv; v++)
-        area[v] = 0.0;
-    for (size_t f = 0; f < m->nf; f++) {
-        const int *t = m->f + 3 * f;
-        vec3 a = v3_load(m->x + 3 * t[0]), b = v3_load(m->x + 3 * t[1]), cc = v3_load(m->x + 3 * t[2]);
-        double A = 0.5 * v3_norm(v3_cross(v3_sub(b, a), v3_sub(cc, a))) / 3.0;
-        for (int k = 0; k < 3; k++)
-            area[t[k]] += A;
-    }
     bsw_ctx c = {m, area, par[0], out->H};
     int status;
     VLOOP_RUN(status, m, &c, &bsw_scratch, bsw_vertex);
-    free(area);
     return status;
 }
 

@@ -24,8 +24,9 @@
  * Degenerate faces (zero area) get weight 0 and are skipped; a vertex without a
  * face of positive weight (isolated, non-manifold) gets NaN.  Boundary vertices use
  * the faces they have.
- * Cost: nothing is allocated (the per-face array of the first version cost a page
- * fault per 4 KB); each face tensor is computed at its corners as they are visited,
+ * Cost: the corner weights are the mesh's shared corner areas (computed once per
+ * mesh, 24 bytes per face); nothing else is allocated (the per-face array of the
+ * first version cost a page fault per 4 KB); each face tensor is computed at its corners as they are visited,
  * with a small per-thread cache (the vertex loop's scratch, harness/vloop.h) that saves the recomputation for the
  * neighbour visited next (a third of the faces on grids; a hit gives the same bits),
  * so the results do not depend on the thread count.                              */
@@ -68,9 +69,10 @@ static int rz_face_qr(const double eu[3], const double ew[3], const double yu[3]
     return 0;
 }
 
-/* Face t = (p0, p1, p2): the corners' mixed Voronoi areas
- * (Meyer et al. 2003, Fig. 4: the Voronoi part for non-obtuse faces, half the area at
- * an obtuse corner, a quarter at the others; 0 for a degenerate face), the face frame
+/* Face t = (p0, p1, p2): the corners' mixed Voronoi areas from the mesh's shared
+ * cache (mesh_need_corner_area, harness/mesh.h: Meyer et al. 2003, Fig. 4, the
+ * Voronoi part for non-obtuse faces, half the area at an obtuse corner, a quarter
+ * at the others; 0 for a degenerate face), the face frame
  * u = unit(p1 - p0), nf = unit((p1 - p0) x (p2 - p0)), w = nf x u, and the
  * least-squares S_f of the 6 by 3 system
  *   S_f (<e,u>, <e,w>)^T = (<dn,u>, <dn,w>)^T  for the edges e opposite each corner,
@@ -79,7 +81,7 @@ static int rz_face_qr(const double eu[3], const double ew[3], const double yu[3]
  * solved by its adjugate (one division) after lsq_chol's conditioning bound
  * (harness/lsq.h) in closed form; when that fails (a sliver face) GSL's Householder
  * QR solves the 6 by 3 system, as the method always did.  NaN tensor for non-finite normals or a QR failure.        */
-static void rz_face(const mesh *m, const double *n, size_t t, rz_face_t *F)
+static void rz_face(const mesh *m, const double *n, const double *corner, size_t t, rz_face_t *F)
 {
     const int *ft = m->f + 3 * t;
     vec3 p0 = v3_load(m->x + 3 * ft[0]), p1 = v3_load(m->x + 3 * ft[1]), p2 = v3_load(m->x + 3 * ft[2]);
@@ -89,34 +91,15 @@ static void rz_face(const mesh *m, const double *n, size_t t, rz_face_t *F)
     double twice = v3_norm(cr);
     double *wt = F->wt;
     F->face = (long) t;
-    wt[0] = wt[1] = wt[2] = 0.0;
-    if (!(twice > 0.0))
+    /* The corners' mixed areas: the mesh's shared cache (0 0 0 for a zero-area face). */
+    wt[0] = corner[3 * t];
+    wt[1] = corner[3 * t + 1];
+    wt[2] = corner[3 * t + 2];
+    if (!(wt[0] + wt[1] + wt[2] > 0.0))
         return; /* zero area: the face carries no weight (inherent, not a tolerance) */
-    /* cot of the angle at each corner, and the squared opposite edge. */
-    double cot[3], len2[3];
     double itw = 1.0 / twice;
-    cot[0] = -v3_dot(E0, E2) * itw;
-    cot[1] = -v3_dot(E1, E0) * itw;
-    cot[2] = -v3_dot(E2, E1) * itw;
-    len2[0] = v3_norm2(E1);
-    len2[1] = v3_norm2(E2);
-    len2[2] = v3_norm2(E0);
-    int obtuse = cot[2] < 0.0 ? 2 : cot[1] < 0.0 ? 1 : cot[0] < 0.0 ? 0 : -1;
-    if (obtuse >= 0) {
-        for (int c = 0; c < 3; c++)
-            wt[c] = obtuse == c ? 0.25 * twice : 0.125 * twice;
-    } else {
-        /* Voronoi part: edges at c times the cot of the angle opposite each. */
-        wt[0] = 0.125 * (len2[2] * cot[2] + len2[1] * cot[1]);
-        wt[1] = 0.125 * (len2[0] * cot[0] + len2[2] * cot[2]);
-        wt[2] = 0.125 * (len2[1] * cot[1] + len2[0] * cot[0]);
-    }
-    if (!(wt[0] + wt[1] + wt[2] > 0.0)) {
-        wt[0] = wt[1] = wt[2] = 0.0;
-        return;
-    }
     /* Face frame (u, w, nf). */
-    vec3 u = v3_scale(E0, 1.0 / sqrt(len2[2])), nf = v3_scale(cr, itw), w = v3_cross(nf, u);
+    vec3 u = v3_scale(E0, 1.0 / sqrt(v3_norm2(E0))), nf = v3_scale(cr, itw), w = v3_cross(nf, u);
     F->u = u;
     F->w = w;
     F->nf = nf;
@@ -167,6 +150,7 @@ static void rz_face(const mesh *m, const double *n, size_t t, rz_face_t *F)
 typedef struct {
     const mesh *m;
     const double *n;
+    const double *corner; /* mesh_need_corner_area: 3 per face */
     est_out *out;
 } rz_ctx;
 
@@ -213,7 +197,7 @@ static void rz_vertex(const void *ctx, void *scratch, size_t i)
         int c = ft[0] == (int) i ? 0 : ft[1] == (int) i ? 1 : 2;
         rz_face_t *F = cache + (rf[j] & (RZ_CACHE - 1));
         if (F->face != rf[j])
-            rz_face(m, n, (size_t) rf[j], F);
+            rz_face(m, n, cx->corner, (size_t) rf[j], F);
         double wt = F->wt[c];
         if (!(wt > 0.0))
             continue; /* degenerate face: no weight */
@@ -248,7 +232,10 @@ static void rz_vertex(const void *ctx, void *scratch, size_t i)
 static int rusinkiewicz_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
-    rz_ctx c = {m, n, out};
+    const double *corner = mesh_need_corner_area(m);
+    if (!corner)
+        return HX_ENOMEM;
+    rz_ctx c = {m, n, corner, out};
     int status;
     VLOOP_RUN(status, m, &c, &rz_scratch, rz_vertex);
     return status;

@@ -105,22 +105,28 @@ int cotan_vertex_angles(const mesh *m, size_t i, cotan_sums *out, double *angles
     return cotan_fan(m, i, out, angles);
 }
 
-/* The area a vertex loop divides by. */
-static double cotan_area(const cotan_sums *c, int area)
+/* The area a vertex loop divides by: the Voronoi area of the walk, or the mixed
+ * area from the mesh's shared cache (mesh_need_mixed_area, the same Fig. 4 rule
+ * summed over the same faces in the same ring order; the walk's A_mixed differs
+ * from it by round-off only, as its cross products are taken at P).            */
+static double cotan_area(const cotan_sums *c, const double *mixed, size_t i)
 {
-    return area == COTAN_VORONOI ? c->A_voronoi : c->A_mixed;
+    return mixed ? mixed[i] : c->A_voronoi;
 }
 
 int cotan_mean_compute(const mesh *m, est_out *out, int area)
 {
+    const double *mixed = NULL;
+    if (area != COTAN_VORONOI && !(mixed = mesh_need_mixed_area(m)))
+        return HX_ENOMEM;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++) {
         cotan_sums c;
-        if (cotan_fan(m, (size_t) i, &c, NULL) != 0 || !(cotan_area(&c, area) > 0.0)) {
+        if (cotan_fan(m, (size_t) i, &c, NULL) != 0 || !(cotan_area(&c, mixed, (size_t) i) > 0.0)) {
             out->H[i] = (double) NAN;
             continue;
         }
-        double norm = v3_norm(c.S) / (4.0 * cotan_area(&c, area));
+        double norm = v3_norm(c.S) / (4.0 * cotan_area(&c, mixed, (size_t) i));
         /* S points against the normal where the surface bends away from it. */
         out->H[i] = v3_dot(c.S, c.N) <= 0.0 ? norm : -norm;
     }
@@ -129,16 +135,19 @@ int cotan_mean_compute(const mesh *m, est_out *out, int area)
 
 int cotan_defect_compute(const mesh *m, est_out *out, int area)
 {
+    const double *mixed = NULL;
+    if (area != COTAN_VORONOI && !(mixed = mesh_need_mixed_area(m)))
+        return HX_ENOMEM;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++) {
         cotan_sums c;
         double sum;
-        if (cotan_fan(m, (size_t) i, &c, &sum) != 0 || !(cotan_area(&c, area) > 0.0)) {
+        if (cotan_fan(m, (size_t) i, &c, &sum) != 0 || !(cotan_area(&c, mixed, (size_t) i) > 0.0)) {
             out->K[i] = (double) NAN;
             continue;
         }
         /* Defect per unit area. */
-        out->K[i] = (2.0 * HX_PI - sum) / cotan_area(&c, area);
+        out->K[i] = (2.0 * HX_PI - sum) / cotan_area(&c, mixed, (size_t) i);
     }
     return HX_OK;
 }

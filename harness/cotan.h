@@ -12,13 +12,14 @@
  * Returns 0 on success, -1 for a boundary or non-manifold vertex or a degenerate
  * face (zero area: the cotangent is undefined).
  *
- * The estimators' vertex loops, with A = A_mixed (area == COTAN_MIXED) or
+ * The estimators' vertex loops, with A = the mixed area (area == COTAN_MIXED; from
+ * mesh_need_mixed_area, harness/mesh.h, the same rule as A_mixed up to round-off) or
  * A = A_voronoi (COTAN_VORONOI); NaN where cotan_vertex fails or A <= 0:
  *   cotan_mean_compute:   out->H = |S| / (4 A), negated when <S, N> > 0 (S points
  *                         against the normal where the surface bends away from it);
  *   cotan_defect_compute: out->K = (2 pi - sum_j alpha_j) / A, alpha_j =
  *                         angle(a_j, a_{j+1}) the angles at P of the closed fan.
- * Both return HX_OK (nothing is allocated).                                        */
+ * Both return HX_OK, or HX_ENOMEM when the mesh's mixed-area cache cannot be made.                                        */
 #ifndef COTAN_H
 #define COTAN_H
 

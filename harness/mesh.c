@@ -8,10 +8,16 @@
  * predecessor (the start Q_0).  Anything else is flagged MESH_NONMANIFOLD.
  * The work per vertex is O(valence^2) on a fan of valence m (about m^2 / 2
  * comparisons for a closed fan), with m bounded in practice; total work
- * O(nv + nf).                                              */
+ * O(nv + nf).
+ *
+ * Derived quantities (mesh.h, mesh_need_*): a block allocated on the first request,
+ * each array inside it on its own first request, filled serially in face or ring
+ * order under the OpenMP critical section "mesh_derived"; the formulas are in
+ * mesh.h (mixed area: Meyer, Desbrun, Schroeder, Barr 2003, Fig. 4).          */
 #include "mesh.h"
 
 #include "hx.h"
+#include "vec3.h"
 
 #include <stdlib.h>
 #include <math.h>
@@ -37,8 +43,31 @@ mesh *mesh_alloc(size_t nv, size_t nf, int with_uv)
     return m;
 }
 
+struct mesh_derived {
+    double *face_area;    /* nf */
+    double *face_normal;  /* 3 nf */
+    double *corner_area;  /* 3 nf */
+    double *mixed_area;   /* nv */
+    double *bary_area;    /* nv */
+    unsigned fills;
+};
+
+static void derived_free(struct mesh_derived *d)
+{
+    if (!d)
+        return;
+    free(d->face_area);
+    free(d->face_normal);
+    free(d->corner_area);
+    free(d->mixed_area);
+    free(d->bary_area);
+    free(d);
+}
+
 void mesh_drop_derived(mesh *m)
 {
+    derived_free(m->derived);
+    m->derived = NULL;
     free(m->ring_off);
     free(m->ring);
     free(m->ring_face);
@@ -250,4 +279,177 @@ double mesh_mean_edge(const mesh *m)
         }
     }
     return m->nf ? sum / (3.0 * (double) m->nf) : 0.0;
+}
+
+/* ---- derived quantities ------------------------------------------------------ */
+
+/* The fillers run inside the critical section and do not take it again. */
+static struct mesh_derived *derived_block(mesh *m)
+{
+    if (!m->derived) {
+        m->derived = calloc(1, sizeof *m->derived);
+        if (!m->derived)
+            HX_REPORT(HX_ENOMEM, "out of memory allocating the derived quantities of a mesh");
+    }
+    return m->derived;
+}
+
+static double *fill_face_area(mesh *m, struct mesh_derived *d)
+{
+    if (d->face_area)
+        return d->face_area;
+    double *a = hx_alloc(m->nf ? m->nf : 1, sizeof *a, "face areas");
+    if (!a)
+        return NULL;
+    for (size_t t = 0; t < m->nf; t++) {
+        const int *ft = m->f + 3 * t;
+        vec3 p0 = v3_load(m->x + 3 * ft[0]), p1 = v3_load(m->x + 3 * ft[1]), p2 = v3_load(m->x + 3 * ft[2]);
+        a[t] = 0.5 * v3_norm(v3_cross(v3_sub(p1, p0), v3_sub(p2, p0)));
+    }
+    d->fills++;
+    return d->face_area = a;
+}
+
+static double *fill_face_normal(mesh *m, struct mesh_derived *d)
+{
+    if (d->face_normal)
+        return d->face_normal;
+    double *nrm = hx_alloc(3 * (m->nf ? m->nf : 1), sizeof *nrm, "face normals");
+    if (!nrm)
+        return NULL;
+    for (size_t t = 0; t < m->nf; t++) {
+        const int *ft = m->f + 3 * t;
+        vec3 p0 = v3_load(m->x + 3 * ft[0]), p1 = v3_load(m->x + 3 * ft[1]), p2 = v3_load(m->x + 3 * ft[2]);
+        vec3 cr = v3_cross(v3_sub(p1, p0), v3_sub(p2, p0));
+        double twice = v3_norm(cr);
+        v3_store(nrm + 3 * t, twice > 0.0 ? v3_scale(cr, 1.0 / twice) : v3(0.0, 0.0, 0.0));
+    }
+    d->fills++;
+    return d->face_normal = nrm;
+}
+
+/* Corner mixed areas of face t into wt[3] (mesh.h; the expressions of the per-face
+ * weights estimators/rusinkiewicz.c used before this cache, to the bit). */
+static void corner_areas(const mesh *m, size_t t, double wt[3])
+{
+    const int *ft = m->f + 3 * t;
+    vec3 p0 = v3_load(m->x + 3 * ft[0]), p1 = v3_load(m->x + 3 * ft[1]), p2 = v3_load(m->x + 3 * ft[2]);
+    /* Edges E_k from corner k to corner k + 1. */
+    vec3 E0 = v3_sub(p1, p0), E1 = v3_sub(p2, p1), E2 = v3_sub(p0, p2);
+    double twice = v3_norm(v3_cross(E0, v3_sub(p2, p0)));
+    wt[0] = wt[1] = wt[2] = 0.0;
+    if (!(twice > 0.0))
+        return; /* zero area: no weight (inherent, not a tolerance) */
+    /* cot of the angle at each corner, and the squared opposite edge. */
+    double itw = 1.0 / twice, cot[3], len2[3];
+    cot[0] = -v3_dot(E0, E2) * itw;
+    cot[1] = -v3_dot(E1, E0) * itw;
+    cot[2] = -v3_dot(E2, E1) * itw;
+    len2[0] = v3_norm2(E1);
+    len2[1] = v3_norm2(E2);
+    len2[2] = v3_norm2(E0);
+    int obtuse = cot[2] < 0.0 ? 2 : cot[1] < 0.0 ? 1 : cot[0] < 0.0 ? 0 : -1;
+    if (obtuse >= 0) {
+        for (int c = 0; c < 3; c++)
+            wt[c] = obtuse == c ? 0.25 * twice : 0.125 * twice;
+    } else {
+        wt[0] = 0.125 * (len2[2] * cot[2] + len2[1] * cot[1]);
+        wt[1] = 0.125 * (len2[0] * cot[0] + len2[2] * cot[2]);
+        wt[2] = 0.125 * (len2[1] * cot[1] + len2[0] * cot[0]);
+    }
+    if (!(wt[0] + wt[1] + wt[2] > 0.0))
+        wt[0] = wt[1] = wt[2] = 0.0;
+}
+
+static double *fill_corner_area(mesh *m, struct mesh_derived *d)
+{
+    if (d->corner_area)
+        return d->corner_area;
+    double *w = hx_alloc(3 * (m->nf ? m->nf : 1), sizeof *w, "corner areas");
+    if (!w)
+        return NULL;
+    for (size_t t = 0; t < m->nf; t++)
+        corner_areas(m, t, w + 3 * t);
+    d->fills++;
+    return d->corner_area = w;
+}
+
+static double *fill_mixed_area(mesh *m, struct mesh_derived *d)
+{
+    if (d->mixed_area)
+        return d->mixed_area;
+    if (!m->ring_off) {
+        HX_REPORT(HX_EINVAL, "mixed areas asked for before the mesh's rings were built");
+        return NULL;
+    }
+    const double *w = fill_corner_area(m, d);
+    double *a = w ? hx_alloc(m->nv ? m->nv : 1, sizeof *a, "mixed areas") : NULL;
+    if (!a)
+        return NULL;
+    for (size_t i = 0; i < m->nv; i++) {
+        const int *rf = m->ring_face + m->ring_off[i];
+        int deg = mesh_ring_len(m, i);
+        double s = 0.0;
+        for (int j = 0; j < deg; j++) {
+            if (rf[j] < 0)
+                continue; /* past the last face of an open fan */
+            const int *ft = m->f + 3 * rf[j];
+            int c = ft[0] == (int) i ? 0 : ft[1] == (int) i ? 1 : 2;
+            s += w[3 * rf[j] + c];
+        }
+        a[i] = s;
+    }
+    d->fills++;
+    return d->mixed_area = a;
+}
+
+static double *fill_bary_area(mesh *m, struct mesh_derived *d)
+{
+    if (d->bary_area)
+        return d->bary_area;
+    const double *fa = fill_face_area(m, d);
+    double *a = fa ? hx_alloc(m->nv ? m->nv : 1, sizeof *a, "barycentric areas") : NULL;
+    if (!a)
+        return NULL;
+    for (size_t v = 0; v < m->nv; v++)
+        a[v] = 0.0;
+    for (size_t t = 0; t < m->nf; t++) {
+        double third = fa[t] / 3.0;
+        for (int k = 0; k < 3; k++)
+            a[m->f[3 * t + k]] += third;
+    }
+    d->fills++;
+    return d->bary_area = a;
+}
+
+typedef double *(*derived_filler)(mesh *m, struct mesh_derived *d);
+
+/* The array of one quantity: the block and the array made on first use.  The
+ * const is cast away on purpose: the cache is logically part of the mesh, and every
+ * mesh is allocated writable (mesh_alloc).                                        */
+static const double *derived_get(const mesh *cm, derived_filler fill)
+{
+    mesh *m = (mesh *) cm;
+    const double *r = NULL;
+#pragma omp critical(mesh_derived)
+    {
+        struct mesh_derived *d = derived_block(m);
+        if (d)
+            r = fill(m, d);
+    }
+    return r;
+}
+
+const double *mesh_need_face_area(const mesh *m) { return derived_get(m, fill_face_area); }
+const double *mesh_need_face_normal(const mesh *m) { return derived_get(m, fill_face_normal); }
+const double *mesh_need_corner_area(const mesh *m) { return derived_get(m, fill_corner_area); }
+const double *mesh_need_mixed_area(const mesh *m) { return derived_get(m, fill_mixed_area); }
+const double *mesh_need_bary_area(const mesh *m) { return derived_get(m, fill_bary_area); }
+
+unsigned mesh_derived_fills(const mesh *m)
+{
+    unsigned n = 0;
+#pragma omp critical(mesh_derived)
+    n = m->derived ? m->derived->fills : 0;
+    return n;
 }

@@ -35,6 +35,8 @@ typedef struct {
     int *ring_face;     /* ring_off[nv] face indices, -1 past the last face of an open fan */
     unsigned char *vflag; /* nv */
     int max_valence;    /* largest ring length */
+    /* derived by the mesh_need_* quantity functions below, NULL until one is asked */
+    struct mesh_derived *derived;
 } mesh;
 
 /* Allocate a mesh with room for nv vertices and nf faces (uv allocated when
@@ -47,6 +49,37 @@ void mesh_free(mesh *m);             /* NULL is a no-op */
 int mesh_need_rings(mesh *m);
 /* Drop derived data (after positions or faces changed). */
 void mesh_drop_derived(mesh *m);
+
+/* Shared per-face and per-vertex quantities, computed once per mesh on first request
+ * and kept until mesh_drop_derived or mesh_free (trimesh2's need_* pattern): the
+ * mesh pointer stays const, the block behind m->derived is filled in place.  Each
+ * array is allocated only when asked for.  Safe to call from any thread (the fill
+ * runs under one named OpenMP critical section and is serial, so the values do not
+ * depend on the thread count), but meant to be called once before a vertex loop.
+ * Whoever changes x or f after a call must call mesh_drop_derived.  NULL after
+ * reporting HX_ENOMEM, or HX_EINVAL for the per-vertex ones without rings.
+ * Formulas, with p0, p1, p2 a face's corners and cr = (p1 - p0) x (p2 - p0):
+ *   face_area   nf      |cr| / 2
+ *   face_normal nf by 3 cr / |cr| (0 0 0 for a zero-area face)
+ *   corner_area nf by 3 the mixed area of each corner in its face (Meyer, Desbrun,
+ *               Schroeder, Barr 2003, Fig. 4): for a non-obtuse face the Voronoi
+ *               part (1/8)(|e|^2 cot + |e'|^2 cot') of the two edges at the corner,
+ *               each times the cot of the angle opposite it; for an obtuse face
+ *               area/2 at the obtuse corner and area/4 at the others; 0 0 0 for a
+ *               zero-area face
+ *   mixed_area  nv      sum of the corner areas of a vertex's fan faces, in ring
+ *               order (needs rings; 0 for isolated and non-manifold vertices;
+ *               boundary vertices sum the faces they have)
+ *   bary_area   nv      sum over the vertex's faces of face_area / 3, in face order
+ * Bytes per vertex once asked (nf ~ 2 nv on a closed mesh): 16, 48, 48, 8, 8.  */
+const double *mesh_need_face_area(const mesh *m);
+const double *mesh_need_face_normal(const mesh *m);
+const double *mesh_need_corner_area(const mesh *m);
+const double *mesh_need_mixed_area(const mesh *m);
+const double *mesh_need_bary_area(const mesh *m);
+/* How many arrays the cache has computed since the mesh was made or last dropped
+ * (each quantity counts once: the test of "computed once").                      */
+unsigned mesh_derived_fills(const mesh *m);
 
 /* Number of interior vertices (vflag == 0); needs rings. */
 size_t mesh_interior_count(const mesh *m);

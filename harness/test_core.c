@@ -1,4 +1,5 @@
 /* test_core.c: mesh core, sampler, metrics, experiment parser and study runner. */
+#include "cotan.h"
 #include "hx.h"
 #include "hxtest.h"
 #include "mesh.h"
@@ -11,6 +12,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 /* A hexagon fan: centre 0, ring 1..6 counter-clockwise seen from +z. */
 static mesh *hexagon(void)
@@ -328,10 +332,139 @@ static void test_one_line(void)
     hx_set_quiet(q);
 }
 
+/* Relative difference, 0 when both are 0. */
+static double rel_diff(double a, double b)
+{
+    double s = fabs(a) > fabs(b) ? fabs(a) : fabs(b);
+    return s > 0.0 ? fabs(a - b) / s : 0.0;
+}
+
+/* The shared quantities of mesh.h (mesh_need_*) against direct computations, on a
+ * closed sphere whose vertices are pushed off their places so that many faces are
+ * obtuse, and on the open hexagon fan: face areas and normals from a different
+ * corner, the mixed area against cotan_vertex's walk (cotan.c, its own formulas),
+ * the barycentric area against the ring sum (1/6) sum |a_j x a_{j+1}|, both to
+ * 1e-15 relative; on the closed mesh the mixed and the barycentric areas tile the
+ * surface (each sums to the total face area).  Computed once: a second call gives
+ * the same pointer and computes nothing (mesh_derived_fills); mesh_drop_derived
+ * forgets it.  Thread count: called from every thread of a parallel region at once,
+ * all get one array, bitwise equal to the serial one of a second copy.          */
+static void test_derived(void)
+{
+    mesh *m = tu_sphere(3, 1.3);
+    for (size_t i = 0; i < m->nv; i++) {
+        double d = 0.04 * 1.3;
+        m->x[3 * i] += d * sin(1.7 * (double) i);
+        m->x[3 * i + 1] += d * cos(2.3 * (double) i);
+        m->x[3 * i + 2] += d * sin(0.9 * (double) i + 0.5);
+    }
+    mesh_drop_derived(m);
+    CHECK(mesh_need_rings(m) == HX_OK);
+    CHECK(mesh_derived_fills(m) == 0 && m->derived == NULL);
+    const double *fa = mesh_need_face_area(m), *fn = mesh_need_face_normal(m);
+    const double *ca = mesh_need_corner_area(m), *ma = mesh_need_mixed_area(m);
+    const double *ba = mesh_need_bary_area(m);
+    CHECK(fa && fn && ca && ma && ba);
+    if (!fa || !fn || !ca || !ma || !ba) {
+        mesh_free(m);
+        return;
+    }
+    CHECK(mesh_derived_fills(m) == 5);
+    CHECK(mesh_need_face_area(m) == fa && mesh_need_face_normal(m) == fn && mesh_need_corner_area(m) == ca &&
+          mesh_need_mixed_area(m) == ma && mesh_need_bary_area(m) == ba);
+    CHECK(mesh_derived_fills(m) == 5);
+    double err_fa = 0.0, err_fn = 0.0, total = 0.0;
+    int obtuse = 0;
+    for (size_t t = 0; t < m->nf; t++) {
+        const int *ft = m->f + 3 * t;
+        vec3 p0 = v3_load(m->x + 3 * ft[0]), p1 = v3_load(m->x + 3 * ft[1]), p2 = v3_load(m->x + 3 * ft[2]);
+        vec3 cr = v3_cross(v3_sub(p2, p1), v3_sub(p0, p1)); /* from corner 1 */
+        err_fa = fmax(err_fa, rel_diff(fa[t], 0.5 * v3_norm(cr)));
+        err_fn = fmax(err_fn, v3_norm(v3_sub(v3_load(fn + 3 * t), v3_unit(cr))));
+        total += 0.5 * v3_norm(cr);
+        obtuse += v3_dot(v3_sub(p1, p0), v3_sub(p2, p0)) < 0.0 || v3_dot(v3_sub(p0, p1), v3_sub(p2, p1)) < 0.0 ||
+                  v3_dot(v3_sub(p0, p2), v3_sub(p1, p2)) < 0.0;
+    }
+    CHECK(obtuse > 20); /* the obtuse rule of the mixed area is exercised */
+    CHECK_LE(err_fa, 1e-15);
+    CHECK_LE(err_fn, 1e-15);
+    double err_ma = 0.0, err_ba = 0.0, sum_ma = 0.0, sum_ba = 0.0;
+    for (size_t i = 0; i < m->nv; i++) {
+        cotan_sums c;
+        CHECK(cotan_vertex(m, i, &c) == 0);
+        err_ma = fmax(err_ma, rel_diff(ma[i], c.A_mixed));
+        const int *r = m->ring + m->ring_off[i];
+        int deg = mesh_ring_len(m, i);
+        vec3 P = v3_load(m->x + 3 * i);
+        double twice = 0.0;
+        for (int j = 0; j < deg; j++)
+            twice += v3_norm(v3_cross(v3_sub(v3_load(m->x + 3 * r[j]), P),
+                                      v3_sub(v3_load(m->x + 3 * r[(j + 1) % deg]), P)));
+        err_ba = fmax(err_ba, rel_diff(ba[i], twice / 6.0));
+        sum_ma += ma[i];
+        sum_ba += ba[i];
+    }
+    CHECK_LE(err_ma, 1e-15);
+    CHECK_LE(err_ba, 1e-15);
+    CHECK_LE(rel_diff(sum_ma, total), 1e-13);
+    CHECK_LE(rel_diff(sum_ba, total), 1e-13);
+
+    /* Thread count: a second copy, every thread asking at once. */
+    mesh *m2 = tu_sphere(3, 1.3);
+    memcpy(m2->x, m->x, 3 * m->nv * sizeof(double));
+    mesh_drop_derived(m2);
+    CHECK(mesh_need_rings(m2) == HX_OK);
+    const double *seen[64] = {NULL};
+    int nthr = 1;
+#pragma omp parallel num_threads(4)
+    {
+        int k = 0;
+#ifdef _OPENMP
+        k = omp_get_thread_num();
+#pragma omp single
+        nthr = omp_get_num_threads();
+#endif
+        if (k < 64)
+            seen[k] = mesh_need_mixed_area(m2);
+    }
+    int same = seen[0] != NULL;
+    for (int k = 1; k < nthr && k < 64; k++)
+        same &= seen[k] == seen[0];
+    CHECK(same);
+    CHECK(mesh_derived_fills(m2) == 2); /* corner areas and mixed areas, once each */
+    CHECK(seen[0] && memcmp(seen[0], ma, m->nv * sizeof(double)) == 0);
+    mesh_free(m2);
+
+    /* Dropping forgets the quantities. */
+    mesh_drop_derived(m);
+    CHECK(m->derived == NULL && mesh_derived_fills(m) == 0);
+    mesh_free(m);
+
+    /* Open fan: the centre's mixed area is the hexagon's area over 3 (each
+     * equilateral face gives a third of itself); a boundary vertex sums its two
+     * faces (1/3 each); per-vertex quantities need rings.                       */
+    mesh *h = hexagon();
+    int q = hx_set_quiet(1);
+    CHECK(mesh_need_mixed_area(h) == NULL);
+    hx_set_quiet(q);
+    CHECK(mesh_need_rings(h) == HX_OK);
+    const double *hm = mesh_need_mixed_area(h), *hb = mesh_need_bary_area(h);
+    double face = sqrt(3.0) / 4.0;
+    CHECK(hm && hb);
+    if (hm && hb) {
+        CHECK_LE(rel_diff(hm[0], 2.0 * face), 1e-15);
+        CHECK_LE(rel_diff(hm[1], 2.0 * face / 3.0), 1e-15);
+        CHECK_LE(rel_diff(hb[0], 2.0 * face), 1e-15);
+        CHECK_LE(rel_diff(hb[3], 2.0 * face / 3.0), 1e-15);
+    }
+    mesh_free(h);
+}
+
 void test_core(void)
 {
     test_one_line();
     test_rings();
+    test_derived();
     test_samp();
     test_metrics();
     test_parse();
