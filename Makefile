@@ -7,10 +7,13 @@
 #   make clean        remove build/ and bin/;  make distclean also removes results
 #
 # Results are a data flow: cell -> table -> figure.  A cell is one estimator on one
-# study (results/cells/STUDY/SPEC.cell); it depends on the study keys that shape
-# its numbers (a key stamp written by "harness plan"), the objects of that
-# estimator, of its normal source, of the surfaces and samplers, and on the
-# numeric core.  So changing one estimator reruns only its cells.
+# study (results/cells/STUDY/SPEC.cell): a per-vertex store of estimates, errors,
+# flags and local mesh quality (harness/store.h), with its timings in SPEC.cell.time;
+# it depends on the study keys that shape its numbers (a key stamp written by
+# "harness plan"), the objects of that estimator, of its normal source, of the
+# surfaces and samplers, and on the numeric core.  So changing one estimator
+# reruns only its cells, and tables (rows, masks, histograms, the angle table)
+# are computed from the stores: a new metric or mask reruns no estimator.
 
 # ---- settings ---------------------------------------------------------------
 CC       ?= cc
@@ -47,6 +50,9 @@ $(B)/%.o: %.c | $(B)/.setup-ok
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(GSL_CFLAGS) $(WARN) $(CFLAGS) -MMD -MP -c $< -o $@
 -include $(wildcard $(B)/*/*.d $(B)/*/*/*.d)
+# The build id of the per-vertex stores (harness/store.c) hashes the compiler and
+# these flags, so a cell written by a differently built harness is refused.
+$(B)/harness/store.o: CPPFLAGS += -DHX_BUILD_FLAGS='"$(OPT) $(EXTRA_CFLAGS)"'
 
 $(BIN)/harness: $(B)/harness/main.o $(LIB_OBJ)
 	@mkdir -p $(@D)
@@ -86,15 +92,23 @@ PLAN_GOALS := reproduce figures freeze plan results/%
 # but the cells' column header it declares is in every key stamp.)
 NOT_NUMERIC  := harness/cli.c harness/cli_mesh.c $(wildcard harness/cmd_*.c) harness/progress.c \
                 harness/out.c harness/meshio.c $(filter-out harness/mesh_cache.c,$(wildcard harness/mesh_*.c)) \
-                harness/table.c
+                harness/table.c harness/orders.c harness/provenance.c harness/colormap.c harness/closest.c \
+                harness/dump.c
 PLUGIN_SRC   := $(filter-out %/registry.c $(patsubst %.h,%.c,$(wildcard estimators/*.h surfaces/*.h \
                     harness/samplers/*.h)),$(EST_SRC) $(SURF_SRC) $(wildcard harness/samplers/*.c))
 NUMERIC_CORE := $(call obj,$(filter-out $(NOT_NUMERIC) $(PLUGIN_SRC),$(CORE_SRC) $(SURF_SRC) $(EST_SRC)))
 # gnuplot scripts that the figure scripts load.
-GP_LIB       := $(wildcard scripts/style.gp scripts/panels.gp)
+GP_LIB       := $(wildcard scripts/style.gp scripts/panels.gp) $(B)/harness/cmd_plot.o
 
 ifneq ($(filter $(PLAN_GOALS),$(MAKECMDGOALS)),)
 include $(B)/plan.mk
+endif
+# The mesh pictures' rules in plan.mk name scripts/meshcolor.gp but not the code
+# that draws them: a change to "harness picture" (or to the figure helpers of
+# cmd_plot.c it uses) redraws them too.
+GP_PICTURE   := $(B)/harness/cmd_picture.o $(B)/harness/cmd_plot.o
+ifneq ($(strip $(PLAN_MESHFIGS)),)
+$(PLAN_MESHFIGS): $(GP_PICTURE)
 endif
 # Remade (once per make run) also when a study was added or removed or a stamp is
 # missing (after "make distclean"); "make plan" remakes it by hand.
@@ -125,14 +139,19 @@ endef
 # A table (and its side table: TABLE-long.tsv or TABLE-stats.tsv) on its cells and
 # table.stamp; a figure on the table, its script, $(GP_LIB) and figure.stamp.
 table_cmd   = $(BIN)/harness table --study $($1.exp) -o $($1.table) $($1.cells)
-figure_cmd  = gnuplot -c scripts/$($1.plot).gp $($1.table) $@.tmp.png $(@:.png=.pdf).tmp.pdf $($1.title) \
-              && mv $@.tmp.png $@ && mv $(@:.png=.pdf).tmp.pdf $(@:.png=.pdf)
-# The vertex dump (CELL.vtx) is written with the cell of the study's "dump" estimator.
-meshfig_cmd = gnuplot -c scripts/meshcolor.gp $($1.dumpcell).vtx $@.tmp.png $(@:.png=.pdf).tmp.pdf \
-              $($1.meshtitle) && mv $@.tmp.png $@ && mv $(@:.png=.pdf).tmp.pdf $(@:.png=.pdf)
+# Figures go through "harness plot" / "harness picture" (harness/cmd_plot.c,
+# cmd_picture.c), the same path as a user's plot; they write PNG and PDF atomically.
+figure_cmd  = $(BIN)/harness plot $($1.table) --layout $($1.plot) --title $($1.title) -o $@
+# The vertex dump (CELL.vtx) of the study's "dump" estimator is computed from its
+# cell's store ("harness dump", harness/dump.c; no estimator runs).
+dump_cmd    = $(BIN)/harness dump $($1.dumpcell) -o $@
+meshfig_cmd = $(BIN)/harness picture $($1.dumpcell).vtx --title $($1.meshtitle) -o $@
 
-results/REPORT.md: $(PLAN_TABLES) $(PLAN_FIGURES) $(PLAN_MESHFIGS) scripts/report.sh
-	sh scripts/report.sh $@
+# The report: the templates scripts/report/*.md.in filled from the tables by
+# "harness report" (cmd_report.c; the language: scripts/report/README.md).
+results/REPORT.md: $(PLAN_TABLES) $(PLAN_FIGURES) $(PLAN_MESHFIGS) $(wildcard scripts/report/*.md.in) \
+                   $(wildcard results/reference/paper/*.tsv) $(BIN)/harness
+	$(BIN)/harness report --templates scripts/report --results results -o $@
 
 # Naming the cells keeps them: they are the cache, not intermediates.
 reproduce: $(PLAN_CELLS) $(PLAN_TABLES) $(PLAN_FIGURES) $(PLAN_MESHFIGS) results/REPORT.md | $(BIN)/harness
@@ -176,4 +195,6 @@ all: $(BIN)/harness
 
 # ---- more targets, one fragment per concern (bench, fuzz, sanitize, ...) ------
 include $(wildcard scripts/*.mk)
+# make peers: peer libraries' rows (scripts/peers/peers.mk, docs/peers.md)
+include $(wildcard scripts/peers/peers.mk)
 .PHONY: all test check check-registry reproduce figures freeze plan plan-force clean distclean
