@@ -1068,40 +1068,6 @@ static int eval_run(const eval_args *a, eval_state *st, const mesh *m)
 
 /* ---- step 5: scores ---------------------------------------------------------------- */
 
-/* Error of quantity q at vertex i as in a study (run.c): NaN when the estimate is
- * not finite; theta sets *skip at near-umbilic vertices of the truth.            */
-static double error_at(int q, const est_out *o, const est_out *t, size_t i, double umbilic, int *skip)
-{
-    *skip = 0;
-    switch (q) {
-    case Q_H: return o->H[i] - t->H[i];
-    case Q_K: return o->K[i] - t->K[i];
-    case Q_K1: return o->k1[i] - t->k1[i];
-    case Q_K2: return o->k2[i] - t->k2[i];
-    case Q_THETA:
-        if (fabs(t->k1[i] - t->k2[i]) < umbilic) {
-            *skip = 1;
-            return 0.0;
-        }
-        return met_dir_angle(o->d1 + 3 * i, t->d1 + 3 * i);
-    case Q_NORMAL: return met_vec_angle(o->n + 3 * i, t->n + 3 * i);
-    }
-    return (double) NAN;
-}
-
-static double estimate_at(int q, const est_out *o, size_t i)
-{
-    switch (q) {
-    case Q_H: return o->H[i];
-    case Q_K: return o->K[i];
-    case Q_K1: return o->k1[i];
-    case Q_K2: return o->k2[i];
-    case Q_THETA: return o->d1[3 * i];
-    case Q_NORMAL: return o->n[3 * i];
-    }
-    return (double) NAN;
-}
-
 /* The complete mask of item it (its spec's support, or --values-rings rings). */
 static int item_complete(const eval_args *a, const eval_item *it, const mesh *m, unsigned char *mask)
 {
@@ -1252,9 +1218,9 @@ static int eval_score(const eval_args *a, eval_state *st, const mesh *m, FILE *t
             size_t ne = 0, nf_b = 0, skipped = 0;
             for (size_t i = 0; i < nv; i++) {
                 int skip;
-                double e = error_at(q, it->o, &st->truth, i, a->umbilic, &skip);
+                double e = run_vertex_error(q, it->o, &st->truth, i, a->umbilic, &skip);
                 if (!mask[i]) {
-                    nf_b += m->vflag[i] == MESH_BOUNDARY && !isfinite(estimate_at(q, it->o, i));
+                    nf_b += m->vflag[i] == MESH_BOUNDARY && !isfinite(run_vertex_estimate(q, it->o, i));
                     continue;
                 }
                 if (skip) {
@@ -1410,9 +1376,9 @@ static int eval_color(const eval_args *a, eval_state *st, const mesh *m)
         return HX_ENOMEM;
     for (size_t i = 0; i < nv; i++) {
         int skip = 0;
-        double v = want_err ? error_at(q, it->o, &st->truth, i, a->umbilic, &skip) : estimate_at(q, it->o, i);
+        double v = want_err ? run_vertex_error(q, it->o, &st->truth, i, a->umbilic, &skip) : run_vertex_estimate(q, it->o, i);
         int dead = skip || (st->cstatus && st->cstatus[i] == CLOSEST_FAILED);
-        st->quality[i] = dead || !isfinite(estimate_at(q, it->o, i)) ? (double) NAN : v;
+        st->quality[i] = dead || !isfinite(run_vertex_estimate(q, it->o, i)) ? (double) NAN : v;
     }
     int diverging = want_err && q != Q_THETA && q != Q_NORMAL;
     double lo, hi;

@@ -94,6 +94,9 @@ typedef struct {
     int valence_min, valence_max;
 } mesh_qual;
 void mesh_quality(const mesh *m, mesh_qual *q);
+/* The angle at a between the edges to b and c, in degrees (atan2 of |x| and <,>:
+ * exact near 0 and 180 degrees, where acos loses digits). */
+double mesh_corner_deg(const double *a, const double *b, const double *c);
 
 static inline int mesh_ring_len(const mesh *m, size_t i)
 {

@@ -6,7 +6,7 @@
 
 /* The angle at a between edges to b and c, in degrees (atan2 of |x| and <,>: exact
  * near 0 and 180 degrees, where acos loses digits).                             */
-static double corner(const double *a, const double *b, const double *c)
+double mesh_corner_deg(const double *a, const double *b, const double *c)
 {
     double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
     double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
@@ -23,7 +23,7 @@ void mesh_quality(const mesh *m, mesh_qual *q)
     for (long f = 0; f < (long) m->nf; f++) {
         const int *t = m->f + 3 * f;
         const double *a = m->x + 3 * t[0], *b = m->x + 3 * t[1], *c = m->x + 3 * t[2];
-        double g[3] = {corner(a, b, c), corner(b, c, a), corner(c, a, b)};
+        double g[3] = {mesh_corner_deg(a, b, c), mesh_corner_deg(b, c, a), mesh_corner_deg(c, a, b)};
         for (int k = 0; k < 3; k++) {
             lo = fmin(lo, g[k]);
             hi = fmax(hi, g[k]);

@@ -468,15 +468,6 @@ int store_next_mesh(store_reader *r, store_mesh *m)
 
 /* ---- per-vertex mesh fields ------------------------------------------------------- */
 
-static double corner_deg(const double *a, const double *b, const double *c)
-{
-    double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    double x[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    double s = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-    double d = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
-    return atan2(s, d) * (180.0 / 3.14159265358979323846);
-}
 
 static double dist3(const double *a, const double *b)
 {
@@ -525,7 +516,7 @@ int store_mesh_fill(store_mesh *sm, const mesh *m, const double *uv, unsigned qu
     for (size_t f = 0; f < m->nf; f++) {
         const int *t = m->f + 3 * f;
         const double *p[3] = {m->x + 3 * t[0], m->x + 3 * t[1], m->x + 3 * t[2]};
-        double g[3] = {corner_deg(p[0], p[1], p[2]), corner_deg(p[1], p[2], p[0]), corner_deg(p[2], p[0], p[1])};
+        double g[3] = {mesh_corner_deg(p[0], p[1], p[2]), mesh_corner_deg(p[1], p[2], p[0]), mesh_corner_deg(p[2], p[0], p[1])};
         double lo = fmin(g[0], fmin(g[1], g[2])), hi = fmax(g[0], fmax(g[1], g[2]));
         for (int c = 0; c < 3; c++) {
             int v = t[c];
