@@ -2,8 +2,10 @@
 # setup.sh: make sure the Debian packages the harness needs are installed.
 # Run as root, it installs what is missing with apt-get; otherwise it stops
 # with the exact command to run.  Called by the Makefile before the first build.
+# python3 runs the peer drivers' scripts and the peers' tests in "make test" (their
+# fake-driver cases run even when no peer library is installed).
 set -eu
-pkgs="libgsl-dev libqhull-dev gnuplot-nox pkg-config make gcc"
+pkgs="libgsl-dev libqhull-dev gnuplot-nox pkg-config make gcc python3"
 missing=""
 for p in $pkgs; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' \
