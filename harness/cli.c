@@ -8,6 +8,7 @@
 #include "cmds.h"
 #include "figure.h"
 #include "hx.h"
+#include "orders.h"
 #include "out.h"
 #include "num.h"
 #include "progress.h"

@@ -390,16 +390,7 @@ int cmd_picture(int argc, char **argv)
         if (!script)
             unlink(spath);
     }
-    struct stat sp, sd;
-    if (!rc && (stat(op.tmp, &sp) != 0 || stat(od.tmp, &sd) != 0 || sp.st_size == 0 || sd.st_size == 0)) {
-        HX_REPORT(HX_EIO, "picture: gnuplot wrote no figure to %s", fig);
-        rc = HX_EIO;
-    }
-    out_file *os[2] = {&op, &od};
-    if (rc)
-        out_abort_all(os, 2);
-    else if (out_commit_all(os, 2))
-        rc = HX_EIO;
+    rc = fig_finish(rc, &op, &od, "picture", fig);
     picture_free(&p);
     return rc ? 1 : 0;
 }

@@ -184,6 +184,21 @@ void fig_footer(const char *source, const char *table_comment, char *buf, size_t
     snprintf(buf, cap, "%s, drawn %s%s%.200s", source, date, *c ? "; " : "", c);
 }
 
+int fig_finish(int rc, out_file *png, out_file *pdf, const char *what, const char *fig)
+{
+    struct stat sp, sd;
+    if (!rc && (stat(png->tmp, &sp) != 0 || stat(pdf->tmp, &sd) != 0 || sp.st_size == 0 || sd.st_size == 0)) {
+        HX_REPORT(HX_EIO, "%s: gnuplot wrote no figure to %s", what, fig);
+        rc = HX_EIO;
+    }
+    out_file *os[2] = {png, pdf};
+    if (rc)
+        out_abort_all(os, 2);
+    else if (out_commit_all(os, 2))
+        rc = HX_EIO;
+    return rc;
+}
+
 int fig_gnuplot(const char *script, const char *what)
 {
     char errpath[] = "/tmp/harness-gnuplot-XXXXXX";
@@ -1078,16 +1093,7 @@ int plot_table_fp(FILE *in, const char *name, const char *fig, const plot_opts *
         if (!o->script)
             unlink(spath);
     }
-    struct stat sp, sd;
-    if (!rc && (stat(op.tmp, &sp) != 0 || stat(od.tmp, &sd) != 0 || sp.st_size == 0 || sd.st_size == 0)) {
-        HX_REPORT(HX_EIO, "plot: gnuplot wrote no figure to %s", fig);
-        rc = HX_EIO;
-    }
-    out_file *os[2] = {&op, &od};
-    if (rc)
-        out_abort_all(os, 2);
-    else if (out_commit_all(os, 2))
-        rc = HX_EIO;
+    rc = fig_finish(rc, &op, &od, "plot", fig);
     ptable_free(&t);
     return rc;
 }

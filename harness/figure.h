@@ -19,6 +19,8 @@
 #ifndef FIGURE_H
 #define FIGURE_H
 
+#include "out.h"
+
 #include <stdio.h>
 
 enum { FIG_NPALETTE = 30, FIG_NPOINTS = 10, FIG_NFROZEN = 27 };
@@ -59,6 +61,11 @@ int plot_table_fp(FILE *in, const char *name, const char *fig, const plot_opts *
  * FIRST LINE OF ITS ERRORS" and return HX_EIO (HX_EINVAL when gnuplot is not
  * installed, naming the package).                                                */
 int fig_gnuplot(const char *script, const char *what);
+/* End a figure: when rc is HX_OK, check that gnuplot wrote both temporaries of png
+ * and pdf (non-empty; else "WHAT: gnuplot wrote no figure to FIG") and commit them
+ * together (out_commit_all); otherwise, or on a failure, abort both.  Returns the
+ * final code.                                                                    */
+int fig_finish(int rc, out_file *png, out_file *pdf, const char *what, const char *fig);
 /* Write s as a gnuplot double-quoted string (\\ and \" escaped, a newline as \\n). */
 void fig_quote(FILE *fp, const char *s);
 /* The PDF path of a .png path into pdf[cap]; HX_EINVAL when fig does not end in

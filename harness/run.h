@@ -265,11 +265,6 @@ typedef struct {
 int run_row_from_errors(FILE *out, const run_row_meta *meta, size_t n, const double *est, const double *err,
                         const unsigned char *vflag, const unsigned char *use, const unsigned char *umbilic,
                         double *scratch);
-/* Print fitted orders (rms and median against h) for every (estimator, quantity) of
- * a table, using pooled rows (seed "all") where present.                         */
-int run_orders(const char *table, FILE *out);
-/* run_orders on an open table (read from its current position); name labels the
- * output and messages.                                                           */
-int run_orders_fp(FILE *in, const char *name, FILE *out);
+/* The order fits (run_orders, run_orders_fp) are in orders.h. */
 
 #endif
