@@ -21,13 +21,22 @@ static vec3 angle_term(vec3 a, vec3 b)
     return v3_scale(c, atan2(s, v3_dot(a, b)) / s);
 }
 
+/* angle_term of two faces at once; atan2 (libm's, as above) lane by lane. */
+static v3x2 angle_term2(v3x2 a, v3x2 b, f2 la, f2 lb)
+{
+    (void) la;
+    (void) lb;
+    v3x2 c = v3x2_cross(a, b);
+    f2 s = f2_sqrt(v3x2_dot(c, c)), e = v3x2_dot(a, b);
+    f2 ang = f2_set(atan2(f2_lo(s), f2_lo(e)), atan2(f2_hi(s), f2_hi(e)));
+    return v3x2_scale(c, f2_div(ang, s));
+}
+
 static int normal_angle_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
     (void) n;
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < (long) m->nv; i++)
-        v3_store(out->n + 3 * i, fan_normal_average(m, (size_t) i, angle_term));
+    FAN_NORMAL_LOOP(m, out->n, angle_term, angle_term2);
     return HX_OK;
 }
 

@@ -13,13 +13,18 @@ static vec3 area_term(vec3 a, vec3 b)
     return v3_cross(a, b);
 }
 
+static v3x2 area_term2(v3x2 a, v3x2 b, f2 la, f2 lb)
+{
+    (void) la;
+    (void) lb;
+    return v3x2_cross(a, b);
+}
+
 static int normal_area_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
     (void) n;
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < (long) m->nv; i++)
-        v3_store(out->n + 3 * i, fan_normal_average(m, (size_t) i, area_term));
+    FAN_NORMAL_LOOP(m, out->n, area_term, area_term2);
     return HX_OK;
 }
 

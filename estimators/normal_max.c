@@ -19,13 +19,18 @@ static vec3 max_term(vec3 a, vec3 b)
     return v3_scale(v3_cross(a, b), 1.0 / (v3_norm2(a) * v3_norm2(b)));
 }
 
+/* max_term of two faces at once (fan.h's lanes; the same operations), with the
+ * squared lengths la = <a, a>, lb = <b, b> from the loop. */
+static v3x2 max_term2(v3x2 a, v3x2 b, f2 la, f2 lb)
+{
+    return v3x2_scale(v3x2_cross(a, b), f2_div(f2_dup(1.0), f2_mul(la, lb)));
+}
+
 static int normal_max_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
     (void) n;
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < (long) m->nv; i++)
-        v3_store(out->n + 3 * i, fan_normal_average(m, (size_t) i, max_term));
+    FAN_NORMAL_LOOP(m, out->n, max_term, max_term2);
     return HX_OK;
 }
 

@@ -13,13 +13,20 @@ static vec3 uniform_term(vec3 a, vec3 b)
     return v3_unit(v3_cross(a, b));
 }
 
+/* uniform_term of two faces at once: v3_unit is c * (1 / sqrt(<c, c>)). */
+static v3x2 uniform_term2(v3x2 a, v3x2 b, f2 la, f2 lb)
+{
+    (void) la;
+    (void) lb;
+    v3x2 c = v3x2_cross(a, b);
+    return v3x2_scale(c, f2_div(f2_dup(1.0), f2_sqrt(v3x2_dot(c, c))));
+}
+
 static int normal_uniform_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
     (void) n;
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < (long) m->nv; i++)
-        v3_store(out->n + 3 * i, fan_normal_average(m, (size_t) i, uniform_term));
+    FAN_NORMAL_LOOP(m, out->n, uniform_term, uniform_term2);
     return HX_OK;
 }
 

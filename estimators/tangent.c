@@ -6,39 +6,181 @@
  * Langer, Belyaev, Seidel, Theorem 3.2 with beta_j ~ alpha_j (Sec. 3.3, Cor. 3.4).
  * The weights are the raw formula: tan alpha is infinite at 90 degrees, and the
  * denominator can approach zero; such vertices give huge or non-finite values,
- * which the runner counts.  No stabilisation here, by design.                    */
+ * which the runner counts.  No stabilisation here, by design.
+ * Cost: per edge one cross product, one square root and two divisions (tan alpha_j
+ * = |a_j x a_{j+1}| / <a_j, a_{j+1}>, no atan2 or tan), which make the divider the
+ * bound; so vertices run four at a time in harness/fan.h's AVX lanes when the
+ * processor has AVX, two at a time in its SSE2 pairs otherwise (and where a group
+ * holds a vertex that is not interior), each lane with exactly the scalar loop's
+ * operations: H is bit for bit tangent_vertex's on every path
+ * (estimators/test_lanes.c), so no table digit moves.  bin/bench at 1e6 vertices,
+ * one thread, on this 2-core machine under load 8: 36.9 -> 15.5 ns per vertex
+ * (pairs only: 19.3), touch floor 5.6.                                         */
 #include "estimator.h"
 
+#include "../harness/fan.h"
+
 #include <math.h>
+
+/* H at interior vertex i (vflag 0, valence >= 3), one edge at a time. */
+static double tangent_vertex(const mesh *m, size_t i, const double *n)
+{
+    const int *r = m->ring + m->ring_off[i];
+    int deg = mesh_ring_len(m, i);
+    vec3 P = v3_load(m->x + 3 * i), nv = v3_load(n + 3 * i);
+    /* Walk the fan once: tan alpha_{j-1} + tan alpha_j weights k_j. */
+    vec3 a0 = v3_sub(v3_load(m->x + 3 * r[0]), P);
+    vec3 a = a0, prev = v3_sub(v3_load(m->x + 3 * r[deg - 1]), P);
+    double tan_prev = v3_norm(v3_cross(prev, a)) / v3_dot(prev, a);
+    double num = 0.0, den = 0.0;
+    for (int j = 0; j < deg; j++) {
+        vec3 b = j + 1 < deg ? v3_sub(v3_load(m->x + 3 * r[j + 1]), P) : a0;
+        double tan_j = v3_norm(v3_cross(a, b)) / v3_dot(a, b);
+        double k = -2.0 * v3_dot(a, nv) / v3_norm2(a);
+        double w = tan_prev + tan_j;
+        num += w * k;
+        den += w;
+        tan_prev = tan_j;
+        a = b;
+    }
+    return num / den;
+}
+
+/* The same for the interior vertices i and i + 1 at once, vertex i in the low lane
+ * and i + 1 in the high lane of fan.h's pairs: every lane runs exactly the
+ * operations of tangent_vertex in its order (steps j >= its own valence add -0.0,
+ * which changes no sum), so both results are bit for bit tangent_vertex's, while
+ * one instruction does the arithmetic of both fans and their two dependency
+ * chains overlap.                                                                 */
+static void tangent_vertex2(const mesh *m, size_t i, const double *n, double *H)
+{
+    const int *r0 = m->ring + m->ring_off[i], *r1 = m->ring + m->ring_off[i + 1];
+    int d0 = mesh_ring_len(m, i), d1 = mesh_ring_len(m, i + 1);
+    int dmin = d0 < d1 ? d0 : d1, dmax = d0 < d1 ? d1 : d0;
+    const double *x = m->x;
+    v3x2 P = v3x2_load(x, (int) i, (int) i + 1), N = v3x2_load(n, (int) i, (int) i + 1);
+    f2 m2 = f2_dup(-2.0);
+    v3x2 a = v3x2_sub(v3x2_load(x, r0[0], r1[0]), P);
+    v3x2 prev = v3x2_sub(v3x2_load(x, r0[d0 - 1], r1[d1 - 1]), P), c = v3x2_cross(prev, a);
+    f2 tan_first = f2_div(f2_sqrt(v3x2_dot(c, c)), v3x2_dot(prev, a)), tan_prev = tan_first;
+    f2 num = f2_dup(0.0), den = f2_dup(0.0);
+    for (int j = 0; j < dmax; j++) {
+        /* Successor j + 1, wrapping to entry 0 (a lane past its valence reads
+         * entry 0 too; its terms are dropped below).                              */
+        int s0 = j + 1 < d0 ? j + 1 : 0, s1 = j + 1 < d1 ? j + 1 : 0;
+        v3x2 b = v3x2_sub(v3x2_load(x, r0[s0], r1[s1]), P);
+        /* The last step's angle, alpha_{deg-1} of the lane still running, is the
+         * first one's: the same operations on the same edges, so the same bits. */
+        f2 tan_j = tan_first;
+        if (j + 1 < dmax) {
+            c = v3x2_cross(a, b);
+            tan_j = f2_div(f2_sqrt(v3x2_dot(c, c)), v3x2_dot(a, b));
+        }
+        f2 k = f2_div(f2_mul(m2, v3x2_dot(a, N)), v3x2_dot(a, a));
+        f2 w = f2_add(tan_prev, tan_j), wk = f2_mul(w, k);
+        if (j >= dmin) {
+            wk = f2_keep(wk, j < d0, j < d1);
+            w = f2_keep(w, j < d0, j < d1);
+        }
+        num = f2_add(num, wk);
+        den = f2_add(den, w);
+        tan_prev = tan_j;
+        a = b;
+    }
+    f2 h = f2_div(num, den);
+    H[i] = f2_lo(h);
+    H[i + 1] = f2_hi(h);
+}
+
+/* Vertices i and i + 1 (the pair path, or one at a time where one is not interior). */
+static void tangent_two(const mesh *m, size_t i, const double *n, double *H)
+{
+    if (m->vflag[i] == 0 && m->vflag[i + 1] == 0) {
+        tangent_vertex2(m, i, n, H);
+        return;
+    }
+    H[i] = m->vflag[i] != 0 ? (double) NAN : tangent_vertex(m, i, n);
+    H[i + 1] = m->vflag[i + 1] != 0 ? (double) NAN : tangent_vertex(m, i + 1, n);
+}
+
+#ifdef FAN_AVX
+/* Four interior vertices i .. i + 3 at once in fan.h's four lanes (x86-64 with AVX,
+ * chosen at run time): tangent_vertex2 with four lanes, the same operations per
+ * lane in the same order, so the same bits.                                       */
+FAN_AVX_FN void tangent_vertex4(const mesh *m, size_t i, const double *n, double *H)
+{
+    const int *r[4];
+    int d[4], dmin = 1 << 30, dmax = 0;
+    for (int l = 0; l < 4; l++) {
+        r[l] = m->ring + m->ring_off[i + (size_t) l];
+        d[l] = mesh_ring_len(m, i + (size_t) l);
+        dmin = d[l] < dmin ? d[l] : dmin;
+        dmax = d[l] > dmax ? d[l] : dmax;
+    }
+    const double *x = m->x;
+    int v = (int) i;
+    v3x4 P = v3x4_load(x, v, v + 1, v + 2, v + 3), N = v3x4_load(n, v, v + 1, v + 2, v + 3);
+    f4 m2 = f4_dup(-2.0);
+    v3x4 a = v3x4_sub(v3x4_load(x, r[0][0], r[1][0], r[2][0], r[3][0]), P);
+    v3x4 prev = v3x4_sub(v3x4_load(x, r[0][d[0] - 1], r[1][d[1] - 1], r[2][d[2] - 1], r[3][d[3] - 1]), P);
+    v3x4 c = v3x4_cross(prev, a);
+    f4 tan_first = f4_div(f4_sqrt(v3x4_dot(c, c)), v3x4_dot(prev, a)), tan_prev = tan_first;
+    f4 num = f4_dup(0.0), den = f4_dup(0.0);
+    for (int j = 0; j < dmax; j++) {
+        int s[4], keep[4];
+        for (int l = 0; l < 4; l++) {
+            s[l] = j + 1 < d[l] ? j + 1 : 0;
+            keep[l] = j < d[l];
+        }
+        v3x4 b = v3x4_sub(v3x4_load(x, r[0][s[0]], r[1][s[1]], r[2][s[2]], r[3][s[3]]), P);
+        f4 tan_j = tan_first;
+        if (j + 1 < dmax) {
+            c = v3x4_cross(a, b);
+            tan_j = f4_div(f4_sqrt(v3x4_dot(c, c)), v3x4_dot(a, b));
+        }
+        f4 k = f4_div(f4_mul(m2, v3x4_dot(a, N)), v3x4_dot(a, a));
+        f4 w = f4_add(tan_prev, tan_j), wk = f4_mul(w, k);
+        if (j >= dmin) {
+            wk = f4_keep(wk, keep);
+            w = f4_keep(w, keep);
+        }
+        num = f4_add(num, wk);
+        den = f4_add(den, w);
+        tan_prev = tan_j;
+        a = b;
+    }
+    _mm256_storeu_pd(H + i, f4_div(num, den));
+}
+#endif
 
 static int tangent_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
+    size_t nv = m->nv, done = 0;
+#ifdef FAN_AVX
+    if (fan_have_avx()) {
+        /* Groups of four interior vertices (else two pairs); the rest below. */
+        long nq = (long) (nv / 4);
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < (long) m->nv; i++) {
-        if (m->vflag[i] != 0) {
-            out->H[i] = (double) NAN;
-            continue;
+        for (long g = 0; g < nq; g++) {
+            size_t i = 4 * (size_t) g;
+            if ((m->vflag[i] | m->vflag[i + 1] | m->vflag[i + 2] | m->vflag[i + 3]) == 0) {
+                tangent_vertex4(m, i, n, out->H);
+                continue;
+            }
+            tangent_two(m, i, n, out->H);
+            tangent_two(m, i + 2, n, out->H);
         }
-        const int *r = m->ring + m->ring_off[i];
-        int deg = mesh_ring_len(m, (size_t) i);
-        vec3 P = v3_load(m->x + 3 * i), nv = v3_load(n + 3 * i);
-        /* Walk the fan once: tan alpha_{j-1} + tan alpha_j weights k_j. */
-        vec3 a0 = v3_sub(v3_load(m->x + 3 * r[0]), P);
-        vec3 a = a0, prev = v3_sub(v3_load(m->x + 3 * r[deg - 1]), P);
-        double tan_prev = v3_norm(v3_cross(prev, a)) / v3_dot(prev, a);
-        double num = 0.0, den = 0.0;
-        for (int j = 0; j < deg; j++) {
-            vec3 b = j + 1 < deg ? v3_sub(v3_load(m->x + 3 * r[j + 1]), P) : a0;
-            double tan_j = v3_norm(v3_cross(a, b)) / v3_dot(a, b);
-            double k = -2.0 * v3_dot(a, nv) / v3_norm2(a);
-            double w = tan_prev + tan_j;
-            num += w * k;
-            den += w;
-            tan_prev = tan_j;
-            a = b;
-        }
-        out->H[i] = num / den;
+        done = 4 * (size_t) nq;
+    }
+#endif
+    long np = (long) ((nv - done) / 2);
+#pragma omp parallel for schedule(static)
+    for (long p = 0; p < np; p++)
+        tangent_two(m, done + 2 * (size_t) p, n, out->H);
+    if ((nv - done) % 2) {
+        size_t i = nv - 1;
+        out->H[i] = m->vflag[i] != 0 ? (double) NAN : tangent_vertex(m, i, n);
     }
     return HX_OK;
 }

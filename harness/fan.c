@@ -75,16 +75,6 @@ double fan_gauss_quad(int deg, const double *k, const double *w, const double *w
     return 3.0 * h * h - 2.0 * s2 + 4.0 * h * (s1 - h);
 }
 
-int fan_nfaces(const mesh *m, size_t i)
-{
-    int deg = mesh_ring_len(m, i);
-    if (m->vflag[i] == 0)
-        return deg;
-    if (m->vflag[i] == MESH_BOUNDARY && deg >= 2)
-        return deg - 1;
-    return 0;
-}
-
 typedef struct {
     const mesh *m;
     const double *n;
