@@ -37,8 +37,29 @@ void hx_gsl_install(void);
 long hx_gsl_errors(void);
 const char *hx_gsl_first(void);
 
-/* Checked allocation: NULL on failure after reporting HX_ENOMEM with what. */
+/* Checked allocation: NULL on failure after reporting HX_ENOMEM with what
+ * ("out of memory: WHAT needs N MB"), so the caller reports nothing more. */
 void *hx_alloc(size_t n, size_t size, const char *what);
+/* The same, zeroed (calloc); hx_realloc keeps p on failure (the caller frees it);
+ * hx_strdup copies a string.                                                    */
+void *hx_calloc(size_t n, size_t size, const char *what);
+void *hx_realloc(void *p, size_t n, size_t size, const char *what);
+char *hx_strdup(const char *s, const char *what);
+
+/* Test hook HX_TEST_FAULT=SITE[:N] (environment, read once at start-up): the N-th
+ * call of one site (every call without :N) fails, with errno ENOMEM for the site
+ * "alloc" (every hx_alloc, hx_calloc, hx_realloc, hx_strdup, and the stream and
+ * FILE memory of out.c and the mesh readers) and EIO for the system call sites of
+ * out.c (out.h) and of the mesh readers ("read": a read error).  When unset, an
+ * allocation costs one test of a static flag.  hx_fault(site) is 1 when this call
+ * is to fail; hx_fault_set(spec) re-arms (NULL or "" disarms) and restarts the
+ * count, which hx_fault_calls() returns: calls of the armed site since then, so
+ * a test can fail the N-th allocation for every N in turn.                      */
+int hx_fault(const char *site);
+void hx_fault_set(const char *spec);
+long hx_fault_calls(void);
+/* Messages reported by hx_error since start-up (tests: exactly one line). */
+long hx_error_count(void);
 
 /* 64-bit FNV-1a hash of a string (file names of caches and cells). */
 unsigned long long hx_hash64(const char *s);

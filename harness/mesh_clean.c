@@ -206,12 +206,11 @@ int meshio_survey(const mesh *m, meshio_stats *s)
 
     /* Step 2: zero-area faces, |e1 x e2| <= epsrel * (longest edge)^2, i.e. the
      * height over the longest edge is below epsrel times its length; their vertices. */
-    unsigned char *mark = calloc(nv ? nv : 1, 1);
-    int *rep = hx_alloc(nv, sizeof(int), "survey map");
-    if (!mark || !rep) {
+    unsigned char *mark = hx_calloc(nv, 1, "survey marks");
+    int *rep = mark ? hx_alloc(nv, sizeof(int), "survey map") : NULL;
+    if (!rep) {   /* reported by hx_alloc */
         free(mark);
-        free(rep);
-        HX_ERROR(HX_ENOMEM, "out of memory surveying a mesh of %zu vertices", nv);
+        return HX_ENOMEM;
     }
     for (size_t t = 0; t < nf; t++) {
         const int *ft = m->f + 3 * t;

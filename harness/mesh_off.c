@@ -72,8 +72,8 @@ static int off_keyword(off_ctx *c, char **s, int *binary)
     char where[1100];
     const char *path = c->path;
     long ln = c->in->line;
-    char *kw = next_tok(s), tk[40];
-    snprintf(tk, sizeof tk, "%s", kw ? kw : "");
+    char *kw = next_tok(s), tk[40];   /* *s has content (off_line): kw is set */
+    snprintf(tk, sizeof tk, "%s", kw);
     const char *p = tk;
     int st = strncmp(p, "ST", 2) == 0;
     p += st ? 2 : 0;
@@ -110,8 +110,8 @@ static int off_counts(off_ctx *c, char *s)
     char *t[4];
     for (int k = 0; k < 4; k++)
         t[k] = next_tok(&s);
-    int r = 0;
-    if (!t[0] || !t[1] || t[3] || (r = mio_int(t[0], 0, INT_MAX, &c->nv)) ||
+    int r = 0;   /* s has content (the caller skipped empty lines): t[0] is set */
+    if (!t[1] || t[3] || (r = mio_int(t[0], 0, INT_MAX, &c->nv)) ||
         (r = mio_int(t[1], 0, INT_MAX / 3, &c->nf)) || (t[2] && (r = mio_int(t[2], 0, LONG_MAX, &ne))))
         HX_ERROR(HX_EINVAL, "%s: expected the counts 'nv nf ne' (integers, 0 <= nv <= %d, "
                  "0 <= nf <= %d)%s", LOC(ln), INT_MAX, INT_MAX / 3,
@@ -288,7 +288,7 @@ static int read_binary(off_ctx *c)
                 HX_ERROR(HX_EINVAL, "%s: truncated: binary OFF ends in face %ld of %ld", path, j, c->nf);
         }
     }
-    if (!rc && !mio_at_end(in) && !in->rc)
+    if (!rc && !mio_at_end(in))   /* an error at the end leaves mio_at_end true, kept in in->rc */
         HX_ERROR(HX_EINVAL, "%s: unexpected data after the last face, at byte %llu (wrong counts "
                  "in the header?)", path, mio_offset(in));
     return rc ? rc : in->rc;
@@ -349,8 +349,9 @@ int meshio_put_off(FILE *fp, const mesh *m)
 int meshio_write_off(const char *path, const mesh *m)
 {
     out_file o;
-    if (out_open(&o, path))
-        return HX_EIO;
+    int orc = out_open(&o, path);   /* HX_EIO, HX_EINVAL or HX_ENOMEM, reported */
+    if (orc)
+        return orc;
     meshio_put_off(o.fp, m);
     return out_commit(&o) ? HX_EIO : HX_OK;
 }

@@ -100,8 +100,8 @@ static int add_element(const char *path, long ln, ply_header *hd, char **w, int 
         return HX_ENOMEM;
     ply_elem *el = hd->elem + hd->nelem;
     memset(el, 0, sizeof *el);
-    if (!(el->name = strdup(w[1])))
-        HX_ERROR(HX_ENOMEM, "out of memory reading %s", path);
+    if (!(el->name = hx_strdup(w[1], "a PLY element name")))
+        return HX_ENOMEM;
     hd->nelem++;
     el->count = (size_t) c;
     return HX_OK;
@@ -126,8 +126,8 @@ static int add_property(const char *path, long ln, ply_header *hd, char **w, int
     if (mio_grow((void **) &el->prop, &el->cprop, (size_t) el->nprop + 1, INT_MAX, sizeof p,
                  "PLY properties"))
         return HX_ENOMEM;
-    if (!(p.name = strdup(w[list ? 4 : 2])))
-        HX_ERROR(HX_ENOMEM, "out of memory reading %s", path);
+    if (!(p.name = hx_strdup(w[list ? 4 : 2], "a PLY property name")))
+        return HX_ENOMEM;
     el->prop[el->nprop++] = p;
     return HX_OK;
 }
@@ -184,8 +184,10 @@ static int parse_header(mio_in *in, ply_header *hd)
         HX_ERROR(HX_EINVAL, "%s: not a PLY file (the first line is not 'ply')", path);
     in->text = 1;
     size_t n;
-    char *line = mio_line(in, &n);
-    if (!line || strcmp(line, "ply") != 0)
+    char *line = mio_line(in, &n);   /* NULL: a NUL byte in "ply\r...", reported */
+    if (!line)
+        return in->rc;
+    if (strcmp(line, "ply") != 0)
         HX_ERROR(HX_EINVAL, "%s: not a PLY file (the first line is not 'ply')", path);
     for (int done = 0; !done;) {
         if (mio_offset(in) > PLY_MAXHEADER)
@@ -278,10 +280,10 @@ static int ply_fail(const char *path, const ply_in *pi, int r, const ply_elem *e
     if (r == GET_EOF)
         HX_ERROR(HX_EINVAL, "%s: truncated: the data ends in element '%s' item %zu of %zu",
                  path, el->name, i, el->count);
+    /* GET_BAD: a token that is not a value, so ascii (binary bytes are always one) */
     int real = t == T_F32 || t == T_F64;
     HX_ERROR(HX_EINVAL, "%s: element '%s' item %zu: %s '%s' %s (want a %s%s)",
-             LOC(pi->format == PLY_ASCII ? pi->in->tok_line : 0), el->name, i, what,
-             pi->format == PLY_ASCII ? pi->tok : "?", mio_why(pi->why), t_names[t],
+             LOC(pi->in->tok_line), el->name, i, what, pi->tok, mio_why(pi->why), t_names[t],
              real && pi->why == MIO_RANGE ? ": no overflow, and no non-zero magnitude below 2.2e-308"
              : !real && pi->why == MIO_RANGE ? " in its range" : "");
 }
@@ -387,7 +389,7 @@ static int plan_body(ply_ctx *c, mio_in *in)
     /* Known size: the counts fit the file, allocate them; a stream: grow. */
     size_t v0 = left >= 0 ? c->nv : c->nv < 65536 ? c->nv : 65536;
     size_t f0 = left >= 0 ? c->nf : c->nf < 65536 ? c->nf : 65536;
-    c->cval = calloc((size_t) c->nnames + 1, sizeof *c->cval);
+    c->cval = hx_calloc((size_t) c->nnames + 1, sizeof *c->cval, "PLY property capacities");
     if (!c->cval || mio_grow((void **) &c->x, &c->cx, 3 * v0, 3 * c->nv, sizeof *c->x, "vertex positions") ||
         mio_grow((void **) &c->f, &c->cf, 3 * f0, 3 * c->nf, sizeof *c->f, "faces") ||
         (hd->format == PLY_ASCII &&
@@ -662,8 +664,9 @@ int meshio_write_ply(const char *path, const mesh *m, const meshio_vprop *props,
     for (int k = 0; k < nprops; k++)
         if (!props[k].name || !*props[k].name || !props[k].data)
             HX_ERROR(HX_EINVAL, "%s: PLY vertex property %d has no valid name or data", path, k);
-    if (out_open(&o, path))
-        return HX_EIO;
+    int orc = out_open(&o, path);   /* HX_EIO, HX_EINVAL or HX_ENOMEM, reported */
+    if (orc)
+        return orc;
     int rc = meshio_put_ply(o.fp, path, m, props, nprops, ascii);
     if (rc) {
         out_abort(&o);

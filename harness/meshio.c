@@ -35,12 +35,8 @@
 
 #define MIO_CHUNK ((size_t) 1 << 16)
 
-static int mio_fail(mio_in *in, int code)
-{
-    if (!in->rc)
-        in->rc = code;
-    return in->rc;
-}
+/* Keep the error (reported by the caller); every caller stops reading after it. */
+static void mio_fail(mio_in *in, int code) { in->rc = code; }
 
 int mio_open(mio_in *in, const char *path)
 {
@@ -59,12 +55,15 @@ int mio_open(mio_in *in, const char *path)
     int fd = open(path, O_RDONLY | O_CLOEXEC);
     if (fd < 0)
         HX_ERROR(HX_EIO, "cannot open %s: %s", path, strerror(errno));
-    struct stat st;
-    if (fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+    /* fstat of an open descriptor cannot fail here; if it did, st_mode 0 would make
+     * the file a stream of unknown size, still read within the limit.           */
+    struct stat st = {0};
+    (void) fstat(fd, &st);
+    if (S_ISDIR(st.st_mode)) {
         close(fd);
         HX_ERROR(HX_EIO, "cannot read %s: %s", path, strerror(EISDIR));
     }
-    if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) {
+    if (S_ISREG(st.st_mode)) {
         in->size = (long long) st.st_size;
         if ((unsigned long long) st.st_size > in->limit) {
             close(fd);
@@ -73,12 +72,13 @@ int mio_open(mio_in *in, const char *path)
         }
     }
     in->cap = MIO_CHUNK + 1;
-    in->buf = malloc(in->cap);
+    snprintf(what, sizeof what, "the read buffer of %s", path);
+    in->buf = hx_alloc(in->cap, 1, what);
     if (!in->buf) {
         close(fd);
-        HX_ERROR(HX_ENOMEM, "out of memory reading %s", path);
+        return HX_ENOMEM;
     }
-    in->fp = fdopen(fd, "rb");
+    in->fp = hx_fault("alloc") ? NULL : fdopen(fd, "rb");   /* the FILE is memory too */
     if (!in->fp) {
         close(fd);
         free(in->buf);
@@ -88,10 +88,9 @@ int mio_open(mio_in *in, const char *path)
     return HX_OK;
 }
 
-void mio_close(mio_in *in)
+void mio_close(mio_in *in)   /* after a successful mio_open */
 {
-    if (in->fp)
-        fclose(in->fp);
+    fclose(in->fp);
     free(in->buf);
     in->fp = NULL;
     in->buf = NULL;
@@ -107,11 +106,16 @@ static void mio_fill(mio_in *in, size_t want)
             in->len -= in->pos;
             in->pos = 0;
         }
+        /* want <= MIO_MAXLINE + 1 (a line is refused beyond MIO_MAXLINE, binary
+         * reads ask for at most 64 bytes) and len < want here, so the window grows
+         * only while cap - 1 < MIO_MAXLINE + MIO_CHUNK: it stays below
+         * 2 (MIO_MAXLINE + MIO_CHUNK) bytes whatever the input.                  */
         if (in->cap - 1 - in->len < MIO_CHUNK) {
             size_t nc = 2 * (in->cap - 1) + 1;
-            unsigned char *nb = nc <= 2 * MIO_MAXLINE + 2 * MIO_CHUNK + 1 ? realloc(in->buf, nc) : NULL;
+            char what[1100];
+            snprintf(what, sizeof what, "the read buffer of %s", in->path);
+            unsigned char *nb = hx_realloc(in->buf, nc, 1, what);
             if (!nb) {
-                HX_REPORT(HX_ENOMEM, "out of memory reading %s", in->path);
                 mio_fail(in, HX_ENOMEM);
                 return;
             }
@@ -313,9 +317,9 @@ int mio_grow(void **p, size_t *cap, size_t need, size_t max, size_t el, const ch
         c = c > ((size_t) -1) / 4 ? need : 2 * c;
     if (c > max)
         c = max > need ? max : need;
-    void *q = c <= ((size_t) -1) / el ? realloc(*p, c * el) : NULL;
+    void *q = hx_realloc(*p, c, el, what);   /* reports "out of memory: WHAT needs ..." */
     if (!q)
-        HX_ERROR(HX_ENOMEM, "out of memory: %s needs %.3g MB", what, (double) c * (double) el / 1e6);
+        return HX_ENOMEM;
     *p = q;
     *cap = c;
     return HX_OK;
@@ -356,7 +360,7 @@ static int hedge_cmp(const void *pa, const void *pb)
 static int bucket_edges(const mesh *m, int **offp, hedge **hp)
 {
     size_t nv = m->nv, nf = m->nf;
-    int *off = calloc(nv + 1, sizeof(int));
+    int *off = hx_calloc(nv + 1, sizeof(int), "edge buckets");
     int *cur = hx_alloc(nv, sizeof(int), "edge buckets");
     hedge *h = hx_alloc(3 * nf, sizeof(hedge), "half-edges");
     if (!off || !cur || !h) {
@@ -404,7 +408,7 @@ int meshio_check_faces(const char *path, const mesh *m, const int *fline, const 
     int *off;
     hedge *h;
     if (bucket_edges(m, &off, &h))
-        HX_ERROR(HX_ENOMEM, "out of memory checking the edges of %s", path);
+        return HX_ENOMEM;   /* reported by hx_alloc */
 
     /* Sort each bucket by the other end point and inspect runs of one edge. */
     int rc = HX_OK;
@@ -445,11 +449,11 @@ int meshio_check_faces(const char *path, const mesh *m, const int *fline, const 
 int meshio_finish(const char *path, double *x, size_t nv, int *f, size_t nf, const int *fline,
                   mesh **out)
 {
-    mesh *m = calloc(1, sizeof *m);
+    mesh *m = hx_calloc(1, sizeof *m, "a mesh");
     if (!m) {
         free(x);
         free(f);
-        HX_ERROR(HX_ENOMEM, "out of memory reading %s", path);
+        return HX_ENOMEM;
     }
     m->x = x;
     m->f = f;

@@ -22,10 +22,9 @@ int num_long_q(const char *text, long lo, long hi, long *v)
     for (const char *d = c; *d; d++)
         if (!isdigit((unsigned char) *d))
             return 1;
-    char *end;
     errno = 0;
-    long x = strtol(text, &end, 10);
-    if (errno == ERANGE || *end != '\0' || x < lo || x > hi)
+    long x = strtol(text, NULL, 10);   /* [+-] digits, checked above: all of it is read */
+    if (errno == ERANGE || x < lo || x > hi)
         return 1;
     *v = x;
     return 0;
@@ -48,11 +47,12 @@ int num_double_q(const char *text, double lo, double hi, double *v)
      * as 0 or subnormal has lost its value either way.                            */
     int literal_zero = 1;
     for (const char *d = text; *d && *d != 'e' && *d != 'E'; d++)
-        if (*d >= '1' && *d <= '9')
+        if (*d >= '1')   /* the mantissa's characters are digits, '+', '-', '.' (< '1') */
             literal_zero = 0;
+    /* ERANGE needs no test of its own: strtod sets it on overflow (x infinite,
+     * refused above) and on underflow (|x| < DBL_MIN, refused here unless the
+     * literal is zero, which does not underflow).                               */
     if (!literal_zero && fabs(x) < DBL_MIN)
-        return 1;
-    if (errno == ERANGE && fabs(x) >= DBL_MIN)
         return 1;
     if (!(x >= lo && x <= hi))
         return 1;

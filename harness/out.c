@@ -43,8 +43,8 @@ static void copy_str(char *dst, size_t cap, const char *src)
 
 static void list_add(char *list, size_t cap, const char *item)
 {
-    size_t len = strlen(list);
-    if (len && len + 2 < cap)
+    size_t len = strlen(list);   /* < cap: copy_str truncates, so cap - len >= 1 */
+    if (len)
         copy_str(list + len, cap - len, ", ");
     len = strlen(list);
     copy_str(list + len, cap - len, item);
@@ -54,7 +54,7 @@ static void list_add(char *list, size_t cap, const char *item)
 
 static struct {
     volatile sig_atomic_t used;
-    char tmp[OUT_PATH_MAX + 96];
+    char tmp[OUT_PATH_MAX + 160];
     char target[OUT_PATH_MAX];
     char shown[512];        /* the path as given, for messages */
 } reg[OUT_SLOTS];
@@ -66,30 +66,24 @@ static char host[128];
 static long kill_after = -1, lines_out;
 static int kill_sig = SIGTERM, kill_at;   /* kill_at: 1 commit, 2 rename */
 
-/* Test hook HX_TEST_FAULT=SITE[:N]: the N-th call (every call without N) of one
- * system call site fails with EIO, so that tests reach the error paths a healthy
- * file system never takes.  Sites: alloc (the stream's memory), fsync (of a
- * temporary), close, journal (creating the commit journal), journal_write,
- * journal_sync, rename, fsync_dir.                                              */
-static char fault_site[16];
-static long fault_nth, fault_calls;
+/* Test hook HX_TEST_FAULT=SITE[:N] (hx.h): the N-th call (every call without N) of
+ * one system call site fails with EIO, so that tests reach the error paths a
+ * healthy file system never takes.  Sites here: alloc (the stream's memory,
+ * counted with every other allocation), fsync (of a temporary), close, journal
+ * (creating the commit journal), journal_write, journal_sync, rename, fsync_dir. */
 
-static int fault(const char *site)
+/* Remove every registered temporary (async-signal-safe: unlink only). */
+static void unlink_all(void)
 {
-    if (!fault_site[0] || strcmp(site, fault_site) != 0)
-        return 0;
-    if (++fault_calls != fault_nth && fault_nth != 0)
-        return 0;
-    errno = EIO;
-    return 1;
+    for (int i = 0; i < OUT_SLOTS; i++)
+        if (reg[i].used)
+            unlink(reg[i].tmp);
 }
 
 static void on_signal(int sig)
 {
     int saved = errno;
-    for (int i = 0; i < OUT_SLOTS; i++)
-        if (reg[i].used)
-            unlink(reg[i].tmp);
+    unlink_all();
     sigaction(sig, &sa_default, NULL);
     raise(sig);   /* SA_NODEFER: delivered now, with the default action */
     errno = saved;
@@ -99,14 +93,12 @@ static void on_exit_cleanup(void)
 {
     char list[1024] = "";
     int n = 0;
-    for (int i = 0; i < OUT_SLOTS; i++) {
-        if (!reg[i].used)
-            continue;
-        unlink(reg[i].tmp);
-        reg[i].used = 0;
-        if (n++ < 4)
+    for (int i = 0; i < OUT_SLOTS; i++)
+        if (reg[i].used && n++ < 4)
             list_add(list, sizeof list, reg[i].shown);
-    }
+    unlink_all();
+    for (int i = 0; i < OUT_SLOTS; i++)
+        reg[i].used = 0;
     int q = hx_set_quiet(1);
     hx_set_quiet(q);
     if (n && !q)
@@ -117,11 +109,13 @@ static void on_exit_cleanup(void)
 
 static void sanitize_host(void)
 {
-    if (gethostname(host, sizeof host - 1) != 0 || !host[0])
-        snprintf(host, sizeof host, "localhost");
-    host[sizeof host - 1] = '\0';
+    /* gethostname writes at most sizeof h - 1 bytes (truncating a long name, which
+     * is fine here) or nothing, so h stays terminated; an empty name is localhost. */
+    char h[sizeof host] = "";
+    (void) gethostname(h, sizeof h - 1);
+    snprintf(host, sizeof host, "%s", h[0] ? h : "localhost");
     for (char *c = host; *c; c++)
-        if (*c == '/' || *c == ' ' || *c == '\t' || *c == '\n')
+        if (strchr("/ \t\n", *c))   /* *c != '\0': never the terminator */
             *c = '_';
 }
 
@@ -131,18 +125,10 @@ static void read_hooks(void)
                *sg = getenv("HX_TEST_KILL_SIGNAL");
     long v;
     kill_after = a && num_long_q(a, 1, 1L << 40, &v) == 0 ? v : -1;
+    lines_out *= kill_after >= 0;   /* the count restarts once the hook is unset (tests) */
     kill_at = !at ? 0 : strcmp(at, "commit") == 0 ? 1 : strcmp(at, "rename") == 0 ? 2 : 0;
     kill_sig = !sg ? SIGTERM : strcmp(sg, "INT") == 0 ? SIGINT : strcmp(sg, "HUP") == 0 ? SIGHUP
              : strcmp(sg, "KILL") == 0 ? SIGKILL : SIGTERM;
-    const char *f = getenv("HX_TEST_FAULT");
-    const char *colon = f ? strchr(f, ':') : NULL;
-    size_t fl = !f ? 0 : colon ? (size_t) (colon - f) : strlen(f);
-    fault_site[0] = '\0';
-    fault_nth = fault_calls = 0;
-    if (fl > 0 && fl < sizeof fault_site && (!colon || num_long_q(colon + 1, 1, 1000, &fault_nth) == 0)) {
-        memcpy(fault_site, f, fl);
-        fault_site[fl] = '\0';
-    }
 }
 
 static void out_init(void)
@@ -157,7 +143,8 @@ static void out_init(void)
     sigemptyset(&sa_default.sa_mask);
     for (int k = 0; k < NSIG_OUT; k++) {
         struct sigaction old, sa;
-        if (sigaction(out_signals[k], NULL, &old) == 0 && old.sa_handler == SIG_IGN)
+        (void) sigaction(out_signals[k], NULL, &old);   /* cannot fail for these signals */
+        if (old.sa_handler == SIG_IGN)
             continue;   /* nohup and friends: stay ignored */
         memset(&sa, 0, sizeof sa);
         sa.sa_handler = on_signal;
@@ -188,11 +175,8 @@ static int slot_take(const char *tmp, const char *target, const char *shown)
     return -1;
 }
 
-static void slot_release(int i)
-{
-    if (i >= 0 && i < OUT_SLOTS)
-        reg[i].used = 0;
-}
+/* i: the slot of an OUT_TEMP output (always taken). */
+static void slot_release(int i) { reg[i].used = 0; }
 
 /* ---- cookie streams --------------------------------------------------------------- */
 
@@ -201,6 +185,10 @@ typedef struct {
     int own;      /* close fd with the stream */
     int err;      /* first errno */
 } out_ck;
+
+/* The reason of a stream error: the first errno of a failed write (every failed
+ * write records one; EIO only as a guard against printing "Success").          */
+static int ck_errno(const out_ck *k) { return k->err ? k->err : EIO; }
 
 static ssize_t ck_write1(out_ck *k, const char *buf, size_t n)
 {
@@ -244,7 +232,7 @@ static int ck_close(void *c)
     out_ck *k = c;
     if (k->own) {
         int bad = close(k->fd) != 0;
-        if (fault("close"))
+        if (hx_fault("close"))
             bad = 1;
         if (bad && !k->err)
             k->err = errno;
@@ -256,7 +244,7 @@ static int ck_close(void *c)
 /* A stream over fd; NULL (fd closed when own) when out of memory. */
 static FILE *ck_open(int fd, int own, int line_buffered, out_ck **ckp)
 {
-    out_ck *k = fault("alloc") ? NULL : calloc(1, sizeof *k);
+    out_ck *k = hx_fault("alloc") ? NULL : calloc(1, sizeof *k);
     cookie_io_functions_t io = {NULL, ck_write, NULL, ck_close};
     FILE *fp = k ? fopencookie(k, "w", io) : NULL;
     if (!fp) {
@@ -335,7 +323,7 @@ static int fsync_dir(const char *dir)
     int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd < 0)
         return errno;
-    int e = fault("fsync_dir") || fsync(fd) != 0 ? errno : 0;
+    int e = (hx_fault("fsync_dir") ? -1 : fsync(fd)) != 0 ? errno : 0;   /* the hook stands in for fsync */
     close(fd);
     return e == EINVAL || e == ENOTSUP || e == EROFS ? 0 : e;
 }
@@ -442,10 +430,10 @@ static int open_stdout(out_file *o)
 {
     fflush(stdout);
     out_ck *k;
-    o->kind = OUT_STDOUT;
     o->fp = ck_open(STDOUT_FILENO, 0, isatty(STDOUT_FILENO), &k);
     if (!o->fp)
         HX_ERROR(HX_ENOMEM, "out of memory opening standard output");
+    o->kind = OUT_STDOUT;   /* set once open: a failed out_open leaves OUT_NONE */
     o->ck = k;
     return HX_OK;
 }
@@ -456,10 +444,10 @@ static int open_direct(out_file *o)
     if (fd < 0)
         HX_ERROR(HX_EIO, "cannot write %s: %s", o->path, strerror(errno));
     out_ck *k;
-    o->kind = OUT_DIRECT;
     o->fp = ck_open(fd, 1, 0, &k);
     if (!o->fp)
         HX_ERROR(HX_ENOMEM, "out of memory opening %s", o->path);
+    o->kind = OUT_DIRECT;
     o->ck = k;
     return HX_OK;
 }
@@ -467,9 +455,8 @@ static int open_direct(out_file *o)
 /* The temporary next to the target, with the mode and owner of the file it replaces. */
 static int open_temp(out_file *o, const struct stat *old)
 {
-    if ((size_t) snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%s.%ld", o->target, host,
-                          (long) getpid()) >= sizeof o->tmp)
-        HX_ERROR(HX_EIO, "cannot write %s: path too long", o->path);
+    /* target < OUT_PATH_MAX, host < 128 and the PID < 21 characters: no truncation */
+    snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%s.%ld", o->target, host, (long) getpid());
     int other = open_twice(o->target);
     if (other >= 0)
         HX_ERROR(HX_EINVAL, "cannot write %s: it is already being written as another output "
@@ -494,7 +481,6 @@ static int open_temp(out_file *o, const struct stat *old)
                 (void) fchmod(fd, old->st_mode & 07777);   /* chown may clear set-id bits */
     }
     out_ck *k;
-    o->kind = OUT_TEMP;
     o->fp = ck_open(fd, 1, 0, &k);
     if (!o->fp) {
         unlink(o->tmp);
@@ -502,6 +488,7 @@ static int open_temp(out_file *o, const struct stat *old)
         o->slot = -1;
         HX_ERROR(HX_ENOMEM, "out of memory opening %s", o->path);
     }
+    o->kind = OUT_TEMP;
     o->ck = k;
     return HX_OK;
 }
@@ -536,9 +523,10 @@ int out_open(out_file *o, const char *path)
 
 /* ---- commit ----------------------------------------------------------------------- */
 
+/* fp is set exactly while the output is open (kind != OUT_NONE). */
 static int is_open(const out_file *o)
 {
-    return o && o->kind != OUT_NONE && o->fp;
+    return o && o->fp;
 }
 
 /* Step 1 for one output: 0, or the errno of its first failure. */
@@ -547,11 +535,11 @@ static int finish_stream(out_file *o)
     out_ck *k = o->ck;
     int e = 0;
     if (fflush(o->fp) != 0 || ferror(o->fp))
-        e = k->err ? k->err : EIO;
-    if (!e && o->kind == OUT_TEMP && (fault("fsync") || fsync(k->fd) != 0))
+        e = ck_errno(k);
+    if (!e && o->kind == OUT_TEMP && (hx_fault("fsync") ? -1 : fsync(k->fd)) != 0)
         e = errno;
     if (fclose(o->fp) != 0 && !e)
-        e = k->err ? k->err : EIO;
+        e = ck_errno(k);
     o->fp = NULL;
     free(k);
     o->ck = NULL;
@@ -574,7 +562,7 @@ static int write_journal(out_file *const *os, int n, const out_file *first, char
     char dir[OUT_PATH_MAX];
     const char *base;
     snprintf(jp, cap, "%s.commit.%s.%ld", first->target, host, (long) getpid());
-    int fd = fault("journal") ? -1 : open(jp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    int fd = hx_fault("journal") ? -1 : open(jp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0)
         return errno;
     int e = 0;
@@ -583,13 +571,14 @@ static int write_journal(out_file *const *os, int n, const out_file *first, char
             continue;
         char line[2 * OUT_PATH_MAX + 100];
         int len = snprintf(line, sizeof line, "%s\t%s\n", os[i]->target, os[i]->tmp);
-        if (fault("journal_write") || write(fd, line, (size_t) len) != len)
+        if ((hx_fault("journal_write") ? -1 : write(fd, line, (size_t) len)) != len)
             e = errno ? errno : EIO;
     }
-    if (!e && (fault("journal_sync") || fsync(fd) != 0))
+    if (!e && (hx_fault("journal_sync") ? -1 : fsync(fd)) != 0)
         e = errno;
-    if (close(fd) != 0 && !e)
-        e = errno;
+    int ce = close(fd) != 0 ? errno : 0;
+    if (!e)
+        e = ce;
     split_path(jp, dir, sizeof dir, &base);
     if (!e)
         e = fsync_dir(dir);
@@ -607,7 +596,7 @@ static int rename_all(out_file *const *os, int n)
         out_file *o = os[i];
         if (!o || o->kind != OUT_TEMP)
             continue;
-        if (rc == HX_OK && (fault("rename") || rename(o->tmp, o->target) != 0)) {
+        if (rc == HX_OK && (hx_fault("rename") ? -1 : rename(o->tmp, o->target)) != 0) {
             int e = errno;
             HX_REPORT(HX_EIO, "cannot replace %s: %s (renaming %s)%s%s", o->path, strerror(e),
                       o->tmp, done ? "; already replaced: " : "", renamed);
@@ -714,12 +703,10 @@ int out_commit(out_file *o)
 
 void out_abort(out_file *o)
 {
-    if (!o || o->kind == OUT_NONE)
+    if (!is_open(o))   /* a zeroed, committed or aborted output */
         return;
-    if (o->fp) {
-        fclose(o->fp);
-        o->fp = NULL;
-    }
+    fclose(o->fp);
+    o->fp = NULL;
     free(o->ck);
     o->ck = NULL;
     drop_temp(o);

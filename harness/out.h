@@ -37,10 +37,12 @@
  *                  rename   first rename / after the first rename of a group
  *   HX_TEST_KILL_SIGNAL=TERM|INT|HUP|KILL   which signal (default TERM)
  *   HX_TEST_FAULT=SITE[:N]  the N-th call (every call without :N) of one system
- *                           call site fails with EIO: alloc, fsync, close,
- *                           journal, journal_write, journal_sync, rename,
- *                           fsync_dir (read at every out_open;
- *                           for the error paths of test_out.c)                   */
+ *                           call site fails with EIO: fsync, close, journal,
+ *                           journal_write, journal_sync, rename, fsync_dir; or,
+ *                           with ENOMEM, the N-th allocation: alloc (the
+ *                           stream's memory here, and every hx_alloc; hx.h).
+ *                           Read once at start-up; tests re-arm it with
+ *                           hx_fault_set (the error paths of test_out.c)         */
 #ifndef OUT_H
 #define OUT_H
 
@@ -57,7 +59,7 @@ typedef struct {
     void *ck;                   /* the stream's cookie (fd, first errno) */
     char path[OUT_PATH_MAX];    /* as given, for messages */
     char target[OUT_PATH_MAX];  /* symbolic links followed: what is replaced */
-    char tmp[OUT_PATH_MAX + 96];
+    char tmp[OUT_PATH_MAX + 160];   /* target ".tmp." host "." pid: always fits */
 } out_file;
 
 /* Open PATH for writing (see above).  HX_OK, or HX_EIO / HX_EINVAL after one line

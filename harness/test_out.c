@@ -234,7 +234,7 @@ static void test_same_file(void)
     CHECK(out_same_file(a, a));
     CHECK(out_same_file(a, l));
     CHECK(out_same_file(a, h));
-    CHECK(!out_same_file(a, b));
+    CHECK(!out_same_file(a, b) && !out_same_file(a, "/proc/self/stat"));
     CHECK(!out_same_file("-", "-"));
     CHECK(!out_same_file("/dev/null", "/dev/null"));
     tp(n1, "new.txt");
@@ -416,21 +416,24 @@ static void test_signals(void)
 static int fault_commit(const char *site, const char *a, const char *b, int group)
 {
     out_file o, p;
-    setenv("HX_TEST_FAULT", site, 1);
+    hx_fault_set(site);
     int rc = out_open(&o, a);
     if (rc == HX_OK && group)
         rc = out_open(&p, b);
-    unsetenv("HX_TEST_FAULT");
-    if (rc)
+    if (rc) {
+        hx_fault_set(NULL);
         return -1;
+    }
     fputs("new\n", o.fp);
     if (group)
         fputs("new 2\n", p.fp);
     out_file *g[2] = {&o, &p};
-    return out_commit_all(g, group ? 2 : 1);
+    rc = out_commit_all(g, group ? 2 : 1);
+    hx_fault_set(NULL);
+    return rc;
 }
 
-static void test_faults(void)
+static void test_fault_sites(void)
 {
     char a[512], b[512], c[512];
     tp(a, "f1.txt");
@@ -441,12 +444,12 @@ static void test_faults(void)
 
     /* Memory for the stream: a temporary, a device, standard output. */
     out_file o;
-    setenv("HX_TEST_FAULT", "alloc", 1);
+    hx_fault_set("alloc");
     CHECK(out_open(&o, a) == HX_ENOMEM && strstr(hx_last_error(), "out of memory opening") &&
           strstr(hx_last_error(), a));
     CHECK(out_open(&o, "/dev/null") == HX_ENOMEM && strstr(hx_last_error(), "/dev/null"));
     CHECK(out_open(&o, "-") == HX_ENOMEM && strstr(hx_last_error(), "standard output"));
-    unsetenv("HX_TEST_FAULT");
+    hx_fault_set(NULL);
     CHECK(count_named(".tmp.") == 0);
 
     /* fsync or close of a temporary: nothing replaced, alone or in a group. */
@@ -721,12 +724,9 @@ static void test_more(void)
     for (int i = 0; i < 20000; i++)
         fputs("row\n", p.fp);
     out_file *gf[3] = {&o, NULL, &p};
-    setenv("HX_TEST_FAULT", "close", 1);
-    out_file q;
-    CHECK(out_open(&q, b) == HX_OK);   /* reads the hook */
-    unsetenv("HX_TEST_FAULT");
-    out_abort(&q);
+    hx_fault_set("close");
     CHECK(out_commit_all(gf, 3) == HX_EIO && strstr(hx_last_error(), "no output was replaced"));
+    hx_fault_set(NULL);
     CHECK(holds(a, "rel\n") && count_named(".tmp.") == 0);
 
     /* Another owner's file (only as root): owner and mode kept. */
@@ -748,6 +748,188 @@ static void test_more(void)
     remove(b);
 }
 
+/* ---- branches of out.c reached by nothing else (docs/coverage.md) ------------------- */
+
+/* exit() with one output open, not quiet: the singular message; stdout to /dev/full
+ * flushed before out_stdout_check: "write error" (the error is in the flag only). */
+static void child_exit_one(void)
+{
+    char a[512];
+    out_file o;
+    hx_set_quiet(0);
+    int fd = open(tp(a, "exit1.err"), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0)
+        exit(3);
+    dup2(fd, 2);
+    close(fd);
+    if (out_open(&o, tp(a, "one.txt")))
+        exit(3);
+    fputs("partial\n", o.fp);
+    exit(1);
+}
+
+static void child_stdout_flag(void)
+{
+    int fd = open("/dev/full", O_WRONLY);
+    if (fd < 0 || dup2(fd, 1) < 0)
+        exit(3);
+    fputs("x", stdout);
+    fflush(stdout);   /* fails: the error flag is set, the buffer emptied */
+    int rc = out_stdout_check("t");
+    exit(rc == HX_EIO && strstr(hx_last_error(), "t: cannot write standard output: write error") ? 0 : 4);
+}
+
+static void test_cov_extras(void)
+{
+    char a[512], b[512], c[700], d[700];
+    const char *host = host_name();
+    out_file o, p, q;
+    tp(a, "x1.txt");
+    tp(b, "x2.txt");
+    put(a, "old\n");
+    put(b, "old 2\n");
+
+    int st = in_child(child_exit_one);
+    CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 1);
+    FILE *fp = fopen(tp(c, "exit1.err"), "r");
+    char line[2048] = "";
+    if (fp) {
+        if (!fgets(line, sizeof line, fp))
+            line[0] = '\0';
+        fclose(fp);
+    }
+    CHECK(strstr(line, "the process exited before") && strstr(line, "one.txt was complete; the temporary was "
+                                                                     "removed and the previous file left unchanged"));
+    CHECK(count_named("one.txt") == 0);
+    remove(c);
+    st = in_child(child_stdout_flag);
+    CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+
+    /* The hooks firing with the signal ignored: the commit goes on. */
+    struct sigaction ign, old;
+    memset(&ign, 0, sizeof ign);
+    ign.sa_handler = SIG_IGN;
+    sigemptyset(&ign.sa_mask);
+    HX_ASSERT(sigaction(SIGHUP, &ign, &old) == 0);
+    static const char *const at[] = {"commit", "rename"};
+    for (int k = 0; k < 2; k++) {
+        setenv("HX_TEST_KILL_SIGNAL", "HUP", 1);
+        setenv("HX_TEST_KILL_AT", at[k], 1);
+        setenv("HX_TEST_KILL_AFTER", "1", 1);
+        CHECK(out_open(&o, a) == HX_OK);
+        fputs("hup\nhup\n", o.fp);
+        CHECK(out_commit(&o) == HX_OK && holds(a, "hup\nhup\n"));
+    }
+    /* A write error while the line hook counts lines. */
+    CHECK(out_open(&o, "/dev/full") == HX_OK);
+    fputs("one\ntwo\n", o.fp);
+    CHECK(out_commit(&o) == HX_EIO && strstr(hx_last_error(), "/dev/full"));
+    unsetenv("HX_TEST_KILL_SIGNAL");
+    unsetenv("HX_TEST_KILL_AT");
+    unsetenv("HX_TEST_KILL_AFTER");
+    HX_ASSERT(sigaction(SIGHUP, &old, NULL) == 0);
+
+    /* A whole buffer's write fails inside fwrite: flushing then has nothing to
+     * write and succeeds, the error is in the stream's flag. */
+    static char big[1 << 16];
+    CHECK(out_open(&o, "/dev/full") == HX_OK);
+    CHECK(fwrite(big, 1, sizeof big, o.fp) < sizeof big);
+    CHECK(out_commit(&o) == HX_EIO && strstr(hx_last_error(), strerror(ENOSPC)));
+    /* A device in a group: written directly, skipped by the journal and the syncs;
+     * NULL entries; out_abort_all. */
+    put(a, "old\n");
+    CHECK(out_open(&o, a) == HX_OK && out_open(&p, "/dev/null") == HX_OK && out_open(&q, b) == HX_OK);
+    fputs("g1\n", o.fp), fputs("gn\n", p.fp), fputs("g2\n", q.fp);
+    out_file *g[4] = {NULL, &p, &o, &q};   /* entries before the first temporary too */
+    CHECK(out_commit_all(g, 4) == HX_OK && holds(a, "g1\n") && holds(b, "g2\n"));
+    CHECK(out_open(&o, a) == HX_OK && out_open(&q, b) == HX_OK);
+    out_file *g2[3] = {&o, NULL, &q};
+    hx_fault_set("journal");
+    CHECK(out_commit_all(g2, 3) == HX_EIO && strstr(hx_last_error(), "writing the commit journal"));
+    hx_fault_set(NULL);
+    /* The first rename fails: the second output is not renamed either. */
+    CHECK(out_open(&o, a) == HX_OK && out_open(&q, b) == HX_OK);
+    hx_fault_set("rename:1");
+    CHECK(out_commit_all(g2, 3) == HX_EIO && strstr(hx_last_error(), "cannot replace"));
+    hx_fault_set(NULL);
+    CHECK(holds(a, "g1\n") && holds(b, "g2\n") && count_named(".tmp.") == 0 && count_named(".commit.") == 0);
+    CHECK(out_open(&o, a) == HX_OK && out_open(&q, b) == HX_OK);
+    out_abort_all(g2, 3);
+    CHECK(holds(a, "g1\n") && count_named(".tmp.") == 0);
+
+    /* Links: a bare relative name in the working directory; a target too long. */
+    char cwd[4096];
+    HX_ASSERT(getcwd(cwd, sizeof cwd));
+    HX_ASSERT(chdir(tdir) == 0);
+    remove("rel_l");
+    HX_ASSERT(symlink("rel_t", "rel_l") == 0);
+    CHECK(out_open(&o, "rel_l") == HX_OK);
+    fputs("rel\n", o.fp);
+    CHECK(out_commit(&o) == HX_OK);
+    HX_ASSERT(chdir(cwd) == 0);
+    CHECK(holds(tp(c, "rel_t"), "rel\n"));
+    remove(c);
+    remove(tp(c, "rel_l"));
+    /* an absolute link target */
+    tp(c, "abs_l");
+    HX_ASSERT(symlink(tp(d, "abs_t"), c) == 0);
+    CHECK(out_open(&o, c) == HX_OK);
+    fputs("abs\n", o.fp);
+    CHECK(out_commit(&o) == HX_OK && holds(d, "abs\n"));
+    remove(c);
+    remove(d);
+    static char longt[4091];   /* with the directory: more than OUT_PATH_MAX */
+    memset(longt, 'l', sizeof longt - 1);
+    tp(c, "long_l");
+    HX_ASSERT(symlink(longt, c) == 0);
+    CHECK(out_open(&o, c) == HX_EIO && strstr(hx_last_error(), strerror(ENAMETOOLONG)));
+    remove(c);
+
+    /* The temporary's name is taken by a directory: reported, nothing replaced. */
+    snprintf(c, sizeof c, "%s.tmp.%s.%ld", a, host, (long) getpid());
+    HX_ASSERT(mkdir(c, 0700) == 0);
+    CHECK(out_open(&o, a) == HX_EIO && strstr(hx_last_error(), "creating the temporary"));
+    CHECK(rmdir(c) == 0 && holds(a, "g1\n"));
+
+    /* Journals of a dead process: lines naming temporaries of others (kept), a short
+     * one; a journal that cannot be opened (a link to itself). */
+    long dead = dead_pid();
+    snprintf(c, sizeof c, "%s.commit.%s.%ld", a, host, dead);
+    snprintf(d, sizeof d, "%s.tmp.%s-other.%ld", b, host, dead);
+    put(d, "another process's");
+    char jt[3000];
+    snprintf(jt, sizeof jt, "%s\t%s\n%s\tx\n", b, d, a);
+    put(c, jt);
+    CHECK(out_open(&o, a) == HX_OK);
+    out_abort(&o);
+    CHECK(access(d, F_OK) == 0 && access(c, F_OK) != 0);
+    remove(d);
+    HX_ASSERT(symlink(c, c) == 0);
+    CHECK(out_open(&o, a) == HX_OK);
+    out_abort(&o);
+    CHECK(access(c, F_OK) != 0);
+
+    /* Same-file corner cases: two different files; a missing name and a path too long;
+     * files on different devices. */
+    CHECK(!out_same_file(a, b) && !out_same_file(a, "/proc/self/stat"));
+    static char longp[OUT_PATH_MAX + 10];
+    memset(longp, 'p', sizeof longp - 1);
+    CHECK(!out_same_file(tp(c, "absent1"), longp) && !out_same_file(longp, c));
+    CHECK(out_refuse_input("eval", "-o", a, "--mesh", "/proc/self/stat") == HX_OK);
+
+    /* Owner kept when only the group differs (only as root). */
+    if (geteuid() == 0) {
+        HX_ASSERT(chown(a, 0, 65534) == 0);
+        CHECK(out_open(&o, a) == HX_OK);
+        fputs("grp\n", o.fp);
+        CHECK(out_commit(&o) == HX_OK && holds(a, "grp\n"));
+        struct stat sa;
+        CHECK(stat(a, &sa) == 0 && sa.st_uid == 0 && sa.st_gid == 65534);
+    }
+    remove(a);
+    remove(b);
+}
+
 void test_out(void)
 {
     snprintf(tdir, sizeof tdir, "/tmp/hx-out-XXXXXX");
@@ -761,8 +943,9 @@ void test_out(void)
     test_same_file();
     test_sweep();
     test_signals();
-    test_faults();
+    test_fault_sites();
     test_more();
+    test_cov_extras();
     hx_set_quiet(quiet);
     DIR *d = opendir(tdir);
     char p[512];

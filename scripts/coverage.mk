@@ -11,9 +11,11 @@
 #                   build-cov/gcov/ for reading line by line.
 #                   The files of issue 15's bar (out.c, the mesh readers, num.c, param.c,
 #                   study_parse.c) are marked "bar ok" at >= COV_BAR % of their branches
-#                   taken, else "BELOW".  A process killed by a signal writes no counters,
-#                   so the lines only such processes run (out.c's signal handler) count
-#                   as not taken.  COV_B / COV_BIN choose the directories.
+#                   taken, else "BELOW", followed by that file's untaken branches
+#                   (file:line: source).  Every untaken branch of a bar file is
+#                   explained in docs/coverage.md.  A process killed by a signal writes
+#                   no counters, so the lines only such processes run (out.c's signal
+#                   handler) count as not taken.  COV_B / COV_BIN choose the directories.
 #                   At -O0 gcc's format-truncation analysis differs from -O2's, so that
 #                   warning is not an error here (it still prints).
 
@@ -45,6 +47,11 @@ coverage:
 	              (f in isbar) ? (b[f] + 0 >= bar ? " bar ok" : " BELOW the bar of " bar "%") : "" } \
 	          for (f in l) if (!(f in want)) printf "%-16s %7.1f%% %6d %7.1f%% %6d\n", f, l[f], ln[f], b[f], bn[f] | "sort"; \
 	          close("sort"); \
-	          printf "%-16s %7.1f%% %6d %7.1f%% %6d\n", "total harness/", 100 * tl / tn, tn, 100 * tb / tbn, tbn }'
+	          printf "%-16s %7.1f%% %6d %7.1f%% %6d\n", "total harness/", 100 * tl / tn, tn, 100 * tb / tbn, tbn; \
+	          for (i = 1; i <= nb; i++) if ((bf[i] in b) && b[bf[i]] + 0 < bar) print bf[i] > "$(COV_ABS)/gcov/below" }'
+	@touch $(COV_B)/gcov/below; for f in $$(cat $(COV_B)/gcov/below); do echo "untaken branches of harness/$$f.c (below the bar; docs/coverage.md):"; \
+	    awk -v f=harness/$$f.c '/^ *[-#=0-9*]+: *[0-9]+:/ { src = $$0; sub(/^ *[-#=0-9*]+: */, "", src); split(src, a, ":"); ln = a[1] + 0; sub(/^[0-9]+:/, "", src); next } \
+	        /^branch/ && (/never executed/ || /taken 0( |$$)/) && ln != last { printf "  %s:%d:%s\n", f, ln, src; last = ln }' $(COV_B)/gcov/$$f.c.gcov; done; \
+	    rm -f $(COV_B)/gcov/below; echo "why the bar files' untaken branches are not taken: docs/coverage.md"
 
 .PHONY: coverage
