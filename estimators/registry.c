@@ -131,8 +131,13 @@ int est_out_alloc_n(est_kind k, int with_normal, size_t nv, est_out *o)
             est_out_free(o);
             return HX_ENOMEM;
         }
-        for (size_t i = 0; i < width[q] * nv; i++)
-            (*f[q])[i] = (double) NAN;
+        /* Filled by the worker threads, so that each first touches (and so places)
+         * the pages that its static share of a vertex loop writes.                 */
+        double *p = *f[q];
+        long len = (long) (width[q] * nv);
+#pragma omp parallel for schedule(static)
+        for (long i = 0; i < len; i++)
+            p[i] = (double) NAN;
     }
     return HX_OK;
 }

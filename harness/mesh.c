@@ -77,6 +77,12 @@ void mesh_drop_derived(mesh *m)
     m->max_valence = 0;
 }
 
+void mesh_drop_quantities(mesh *m)
+{
+    derived_free(m->derived);
+    m->derived = NULL;
+}
+
 void mesh_free(mesh *m)
 {
     if (!m)
@@ -102,29 +108,36 @@ int mesh_need_rings(mesh *m)
     if (m->ring_off)
         return HX_OK;
     size_t nv = m->nv, nf = m->nf;
-    if (nv > (size_t) 0x7fffffff || 3 * nf > (size_t) 0x7fffffff)
+    if (nv > (size_t) 0x7fffffff || 3 * nf + nv > (size_t) 0x7fffffff)
         HX_ERROR(HX_EINVAL, "mesh too large: %zu vertices, %zu faces (at most 2^31 - 1 indices)", nv, nf);
 
-    /* Step 1: vertex-to-face incidence in compressed form. */
+    /* Memory: the ring faces are written over the incidence lists they are made
+     * from, and the incidence offsets become the ring offsets, so building takes
+     * 8 bytes per ring slot (about 57 per vertex on a grid) and 4 per vertex
+     * beside the mesh, not 12 and 12 (the incidence as a separate array).        */
+    /* Step 1: vertex-to-face incidence in compressed form: the faces of vertex i are
+     * fidx[foff[i] .. foff[i+1]-1] in increasing order, fidx = rf + nv (the room
+     * before it takes the extra slot of each open fan, step 3).                  */
     int *foff = calloc(nv + 1, sizeof(int));
-    int *fidx = hx_alloc(3 * nf, sizeof(int), "vertex-face incidence");
-    if (!foff || !fidx) {
+    int *rf = hx_alloc(3 * nf + nv, sizeof(int), "ring faces");
+    if (!foff || !rf) {
         free(foff);
-        free(fidx);
+        free(rf);
         HX_ERROR(HX_ENOMEM, "out of memory building one-rings of %zu vertices", nv);
     }
+    int *fidx = rf + nv;
     for (size_t t = 0; t < nf; t++) {
         const int *ft = m->f + 3 * t;
         for (int c = 0; c < 3; c++) {
             if (ft[c] < 0 || (size_t) ft[c] >= nv) {
                 free(foff);
-                free(fidx);
+                free(rf);
                 HX_ERROR(HX_EINVAL, "face %zu uses vertex %d, mesh has %zu vertices", t, ft[c], nv);
             }
         }
         if (ft[0] == ft[1] || ft[1] == ft[2] || ft[0] == ft[2]) {
             free(foff);
-            free(fidx);
+            free(rf);
             HX_ERROR(HX_EINVAL, "face %zu repeats a vertex (%d %d %d)", t, ft[0], ft[1], ft[2]);
         }
         foff[ft[0] + 1]++;
@@ -137,42 +150,44 @@ int mesh_need_rings(mesh *m)
             maxdeg = foff[i + 1];
         foff[i + 1] += foff[i];
     }
-    int *fill = hx_alloc(nv, sizeof(int), "incidence cursor");
-    if (!fill) {
-        free(foff);
-        free(fidx);
-        return HX_ENOMEM;
-    }
-    memcpy(fill, foff, nv * sizeof(int));
+    /* Fill with foff[v] as v's cursor (it ends at v's end, the start of v + 1),
+     * then shift the offsets back.                                               */
     for (size_t t = 0; t < nf; t++)
         for (int c = 0; c < 3; c++)
-            fidx[fill[m->f[3 * t + c]]++] = (int) t;
-    free(fill);
+            fidx[foff[m->f[3 * t + c]]++] = (int) t;
+    for (size_t i = nv; i > 0; i--)
+        foff[i] = foff[i - 1];
+    foff[0] = 0;
 
     /* Step 2: ring storage; an open fan has one slot more than faces. */
-    m->ring_off = hx_alloc(nv + 1, sizeof(int), "ring offsets");
-    m->ring = hx_alloc((size_t) foff[nv] + nv, sizeof(int), "rings");
-    m->ring_face = hx_alloc((size_t) foff[nv] + nv, sizeof(int), "ring faces");
+    m->ring = hx_alloc(3 * nf + nv, sizeof(int), "rings");
     m->vflag = hx_alloc(nv, 1, "vertex flags");
     int *a = hx_alloc((size_t) maxdeg + 1, sizeof(int), "fan scratch");
     int *b = hx_alloc((size_t) maxdeg + 1, sizeof(int), "fan scratch");
     int *used = hx_alloc((size_t) maxdeg + 1, sizeof(int), "fan scratch");
-    if (!m->ring_off || !m->ring || !m->ring_face || !m->vflag || !a || !b || !used) {
+    int *fis = hx_alloc((size_t) maxdeg + 1, sizeof(int), "fan scratch");
+    if (!m->ring || !m->vflag || !a || !b || !used || !fis) {
         free(foff);
-        free(fidx);
+        free(rf);
         free(a);
         free(b);
         free(used);
+        free(fis);
         mesh_drop_derived(m);
         return HX_ENOMEM;
     }
 
-    /* Step 3: chain each vertex's links a -> b into an ordered fan. */
+    /* Step 3: chain each vertex's links a -> b into an ordered fan.  Vertex i's
+     * incidence list is copied (fis) before its fan is written at pos <= foff[i]
+     * + i (one extra slot per earlier open fan), which ends at or before
+     * foff[i+1] + i + 1 <= nv + foff[i+1], where the next list starts; foff[i]
+     * is read before it is overwritten with ring_off[i] = pos.                   */
     int pos = 0, maxval = 0;
     for (size_t i = 0; i < nv; i++) {
-        m->ring_off[i] = pos;
         int deg = foff[i + 1] - foff[i];
-        const int *fi = fidx + foff[i];
+        memcpy(fis, fidx + foff[i], (size_t) deg * sizeof(int));
+        foff[i] = pos;
+        const int *fi = fis;
         if (deg == 0) {
             m->vflag[i] = MESH_ISOLATED;
             continue;
@@ -190,7 +205,7 @@ int mesh_need_rings(mesh *m)
          * (the first link whose b is this one's a) from link 0.  A fan that is not
          * one chain (two links with the same a or b, or several components) leaves
          * a link unvisited, so the count test below flags it.                    */
-        int *r = m->ring + pos, *rf = m->ring_face + pos;
+        int *r = m->ring + pos, *rfp = rf + pos;
         int start = 0, open = 0, count = 0, k = 0, bad = 0;
         for (int pass = 0; pass < 2; pass++) {
             for (int l = 0; l < deg; l++)
@@ -201,12 +216,12 @@ int mesh_need_rings(mesh *m)
             while (k >= 0 && !used[k]) {
                 used[k] = 1;
                 r[count] = a[k];
-                rf[count] = fi[k];
+                rfp[count] = fi[k];
                 count++;
                 int next = fan_find(a, deg, b[k]);
                 if (next < 0) { /* open end: b[k] closes the fan */
                     r[count] = b[k];
-                    rf[count] = -1;
+                    rfp[count] = -1;
                     count++;
                     open = 1;
                 }
@@ -239,7 +254,9 @@ int mesh_need_rings(mesh *m)
         if (count > maxval)
             maxval = count;
     }
-    m->ring_off[nv] = pos;
+    foff[nv] = pos;
+    m->ring_off = foff;
+    m->ring_face = rf;
     m->max_valence = maxval;
     /* Step 4: give back the slots that closed fans did not use (one per interior
      * vertex, 8 bytes per vertex); on failure keep the larger blocks.            */
@@ -251,11 +268,10 @@ int mesh_need_rings(mesh *m)
         if (rfs)
             m->ring_face = rfs;
     }
-    free(foff);
-    free(fidx);
     free(a);
     free(b);
     free(used);
+    free(fis);
     return HX_OK;
 }
 
@@ -294,6 +310,14 @@ static struct mesh_derived *derived_block(mesh *m)
     return m->derived;
 }
 
+/* |cr| / 2 of face t (the one expression of face_area and bary_area). */
+static inline double face_area_of(const mesh *m, size_t t)
+{
+    const int *ft = m->f + 3 * t;
+    vec3 p0 = v3_load(m->x + 3 * ft[0]), p1 = v3_load(m->x + 3 * ft[1]), p2 = v3_load(m->x + 3 * ft[2]);
+    return 0.5 * v3_norm(v3_cross(v3_sub(p1, p0), v3_sub(p2, p0)));
+}
+
 static double *fill_face_area(mesh *m, struct mesh_derived *d)
 {
     if (d->face_area)
@@ -301,11 +325,8 @@ static double *fill_face_area(mesh *m, struct mesh_derived *d)
     double *a = hx_alloc(m->nf ? m->nf : 1, sizeof *a, "face areas");
     if (!a)
         return NULL;
-    for (size_t t = 0; t < m->nf; t++) {
-        const int *ft = m->f + 3 * t;
-        vec3 p0 = v3_load(m->x + 3 * ft[0]), p1 = v3_load(m->x + 3 * ft[1]), p2 = v3_load(m->x + 3 * ft[2]);
-        a[t] = 0.5 * v3_norm(v3_cross(v3_sub(p1, p0), v3_sub(p2, p0)));
-    }
+    for (size_t t = 0; t < m->nf; t++)
+        a[t] = face_area_of(m, t);
     d->fills++;
     return d->face_area = a;
 }
@@ -330,7 +351,7 @@ static double *fill_face_normal(mesh *m, struct mesh_derived *d)
 
 /* Corner mixed areas of face t into wt[3] (mesh.h; the expressions of the per-face
  * weights estimators/rusinkiewicz.c used before this cache, to the bit). */
-static void corner_areas(const mesh *m, size_t t, double wt[3])
+void mesh_corner_areas(const mesh *m, size_t t, double wt[3])
 {
     const int *ft = m->f + 3 * t;
     vec3 p0 = v3_load(m->x + 3 * ft[0]), p1 = v3_load(m->x + 3 * ft[1]), p2 = v3_load(m->x + 3 * ft[2]);
@@ -369,7 +390,7 @@ static double *fill_corner_area(mesh *m, struct mesh_derived *d)
     if (!w)
         return NULL;
     for (size_t t = 0; t < m->nf; t++)
-        corner_areas(m, t, w + 3 * t);
+        mesh_corner_areas(m, t, w + 3 * t);
     d->fills++;
     return d->corner_area = w;
 }
@@ -407,14 +428,17 @@ static double *fill_bary_area(mesh *m, struct mesh_derived *d)
 {
     if (d->bary_area)
         return d->bary_area;
-    const double *fa = fill_face_area(m, d);
-    double *a = fa ? hx_alloc(m->nv ? m->nv : 1, sizeof *a, "barycentric areas") : NULL;
+    /* Face areas from the cache when something asked for it, else computed here
+     * (the same expression; 16 bytes per vertex less).  Serial: a face adds to
+     * three vertices, in face order.                                             */
+    const double *fa = d->face_area;
+    double *a = hx_alloc(m->nv ? m->nv : 1, sizeof *a, "barycentric areas");
     if (!a)
         return NULL;
     for (size_t v = 0; v < m->nv; v++)
         a[v] = 0.0;
     for (size_t t = 0; t < m->nf; t++) {
-        double third = fa[t] / 3.0;
+        double third = (fa ? fa[t] : face_area_of(m, t)) / 3.0;
         for (int k = 0; k < 3; k++)
             a[m->f[3 * t + k]] += third;
     }

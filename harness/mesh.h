@@ -49,6 +49,9 @@ void mesh_free(mesh *m);             /* NULL is a no-op */
 int mesh_need_rings(mesh *m);
 /* Drop derived data (after positions or faces changed). */
 void mesh_drop_derived(mesh *m);
+/* Drop only the quantities of the mesh_need_* functions below (the rings stay):
+ * the study runner gives them back after each estimator.                        */
+void mesh_drop_quantities(mesh *m);
 
 /* Shared per-face and per-vertex quantities, computed once per mesh on first request
  * and kept until mesh_drop_derived or mesh_free (trimesh2's need_* pattern): the
@@ -71,12 +74,18 @@ void mesh_drop_derived(mesh *m);
  *               order (needs rings; 0 for isolated and non-manifold vertices;
  *               boundary vertices sum the faces they have)
  *   bary_area   nv      sum over the vertex's faces of face_area / 3, in face order
- * Bytes per vertex once asked (nf ~ 2 nv on a closed mesh): 16, 48, 48, 8, 8.  */
+ * Bytes per vertex once asked (nf ~ 2 nv on a closed mesh): 16, 48, 48, 8, 8;
+ * mixed_area keeps the corner areas it sums (56 in all), bary_area computes the
+ * face areas it sums without keeping them (unless asked for themselves: 8).    */
 const double *mesh_need_face_area(const mesh *m);
 const double *mesh_need_face_normal(const mesh *m);
 const double *mesh_need_corner_area(const mesh *m);
 const double *mesh_need_mixed_area(const mesh *m);
 const double *mesh_need_bary_area(const mesh *m);
+/* The corner areas of face t alone (corner_area's three values for it, to the
+ * bit), for a caller that computes them where it uses them instead of keeping
+ * corner_area's 48 bytes per vertex.                                             */
+void mesh_corner_areas(const mesh *m, size_t t, double wt[3]);
 /* How many arrays the cache has computed since the mesh was made or last dropped
  * (each quantity counts once: the test of "computed once").                      */
 unsigned mesh_derived_fills(const mesh *m);

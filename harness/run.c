@@ -96,76 +96,72 @@ int run_resample_mesh(const run_exp *x, uint32_t index, const char *cache_dir, m
 
 /* ---- running ---------------------------------------------------------------- */
 
-typedef est_out truth; /* exact values at every vertex; NULL where not needed */
+/* The memory model (docs/metrics.md, "Memory"): while an estimator runs, the
+ * process holds the mesh (x, f, rings, ring faces, flags: about 101 bytes per
+ * vertex on a grid), the estimator's outputs (8 to 56), the normal it takes (24,
+ * when one), the store record (flags, hop, smallest angle and the spec's flags:
+ * 7) and the estimator's own scratch; nothing else is whole-mesh.  The truth is
+ * evaluated once per mesh, in chunks; the exact normal is kept as an array only
+ * while a spec still takes it as input, and every field the errors need is
+ * spilled, field by field, to a temporary file, read back in chunks while a
+ * spec's errors are formed and streamed into its store (store_put_values), so
+ * neither whole-mesh truth nor whole-mesh estimate and error arrays exist.  The
+ * values are the same doubles as before (the same eval, the same
+ * run_vertex_error), so stores and tables are byte-identical to the whole-array
+ * layout.                                                                      */
 
-/* Truth fields a study reads (bits), so that only those are stored: at 10 million
- * vertices all of them take 800 MB, a study of H with exact normals needs 320 MB.  */
-enum { TRUTH_N = 1, TRUTH_H = 2, TRUTH_K = 4, TRUTH_K12 = 8, TRUTH_D1 = 16 };
+/* Truth fields, as spilled (one file each); widths in doubles. */
+enum { TF_N, TF_H, TF_K, TF_K1, TF_K2, TF_D1, TF_COUNT };
+static const int tf_width[TF_COUNT] = {3, 1, 1, 1, 1, 3};
+/* Vertices per chunk of truth, estimates and errors. */
+#define RUN_CHUNK 16384
 
-static unsigned truth_needs(const run_exp *x, const int *sel, int nsel)
+/* What a study needs of the truth (bits): the exact normal as an estimator's input
+ * (a whole array), the spilled fields (1 << TF_x), the near-umbilic flag.       */
+typedef struct {
+    int normal_input;
+    unsigned spill;
+    int umbilic;
+} truth_need;
+
+/* The truth fields quantity q's errors read (run_vertex_error reads k1 and k2 for
+ * theta's umbilic test too). */
+static unsigned quantity_fields(int q)
 {
-    unsigned need = 0;
-    for (int k = 0; k < nsel; k++) {
-        const est_spec *s = &x->spec[sel[k]];
-        unsigned qs = run_kind_quantities(s->e->kind);
-        if (x->quantities)
-            qs &= x->quantities;
-        if ((s->e->needs_normal && !s->normal) || (qs & (1u << Q_NORMAL)))
-            need |= TRUTH_N;                       /* the exact normal as input, or as truth */
-        if (qs & (1u << Q_H))
-            need |= TRUTH_H;
-        if (qs & (1u << Q_K))
-            need |= TRUTH_K;
-        if (qs & ((1u << Q_K1) | (1u << Q_K2) | (1u << Q_THETA)))
-            need |= TRUTH_K12;                     /* theta skips near-umbilic k1 - k2 */
-        if (qs & (1u << Q_THETA))
-            need |= TRUTH_D1;
+    switch (q) {
+    case Q_H: return 1u << TF_H;
+    case Q_K: return 1u << TF_K;
+    case Q_K1: return 1u << TF_K1;
+    case Q_K2: return 1u << TF_K2;
+    case Q_THETA: return (1u << TF_D1) | (1u << TF_K1) | (1u << TF_K2);
+    case Q_NORMAL: return 1u << TF_N;
     }
-    return need;
+    return 0;
 }
 
-/* The truth has the fields of an estimator's output; it is freed the same way. */
-static void truth_free(truth *t) { est_out_free(t); }
-
-static int truth_eval(const surface *sf, const double *par, const mesh *m, unsigned need, truth *t)
+static unsigned spec_quantities(const run_exp *x, const est_spec *s)
 {
-    size_t nv = m->nv;
-    int bad = 0;
-    memset(t, 0, sizeof *t);
-    if (need & TRUTH_N)
-        bad |= !(t->n = hx_alloc(3 * nv, sizeof(double), "exact normals"));
-    if (need & TRUTH_D1)
-        bad |= !(t->d1 = hx_alloc(3 * nv, sizeof(double), "exact directions"));
-    if (need & TRUTH_H)
-        bad |= !(t->H = hx_alloc(nv, sizeof(double), "exact H"));
-    if (need & TRUTH_K)
-        bad |= !(t->K = hx_alloc(nv, sizeof(double), "exact K"));
-    if (need & TRUTH_K12) {
-        bad |= !(t->k1 = hx_alloc(nv, sizeof(double), "exact k1"));
-        bad |= !(t->k2 = hx_alloc(nv, sizeof(double), "exact k2"));
+    unsigned qs = run_kind_quantities(s->e->kind);
+    return x->quantities ? qs & x->quantities : qs;
+}
+
+/* Does spec s take the exact normal as input? */
+static int takes_exact_normal(const est_spec *s) { return s->e->needs_normal && !s->normal; }
+
+static truth_need truth_needs(const run_exp *x, const int *sel, int nsel)
+{
+    truth_need need = {0, 0, 0};
+    for (int k = 0; k < nsel; k++) {
+        const est_spec *s = &x->spec[sel[k]];
+        unsigned qs = spec_quantities(x, s);
+        need.normal_input |= takes_exact_normal(s);
+        for (int q = 0; q < Q_COUNT; q++)
+            if (qs & (1u << q))
+                need.spill |= quantity_fields(q);
+        if (qs & ((1u << Q_K1) | (1u << Q_K2) | (1u << Q_THETA)))
+            need.umbilic = 1;                      /* theta skips near-umbilic k1 - k2 */
     }
-    if (bad) {
-        truth_free(t);
-        return HX_ENOMEM;
-    }
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < (long) nv; i++) {
-        surf_point p;
-        sf->eval(par, m->uv[2 * i], m->uv[2 * i + 1], &p);
-        if (t->n)
-            memcpy(t->n + 3 * i, p.n, sizeof p.n);
-        if (t->d1)
-            memcpy(t->d1 + 3 * i, p.d1, sizeof p.d1);
-        if (t->H)
-            t->H[i] = p.H;
-        if (t->K)
-            t->K[i] = p.K;
-        if (t->k1) {
-            t->k1[i] = p.k1;
-            t->k2[i] = p.k2;
-        }
-    }
-    return HX_OK;
+    return need;
 }
 
 
@@ -237,9 +233,13 @@ typedef struct {
     store_writer w[RUN_MAX];        /* one store per selected spec */
     FILE *tmp[RUN_MAX];             /* its temporary file (rows mode), or NULL */
     double *secs[RUN_MAX];          /* estimator time per mesh, per spec */
-    store_mesh sm;                  /* the current mesh's per-vertex record */
-    unsigned char *base_flags;      /* its flags without the spec's mask bit */
-    unsigned char *mask;            /* a spec's complete mask */
+    store_mesh sm;                  /* the current mesh's record (store_mesh_fill_record) */
+    unsigned char *flags;           /* a spec's flags: sm.flags and its complete bit */
+    truth_need need;                /* of the selected specs */
+    FILE *spill[TF_COUNT];          /* the truth fields of the current mesh */
+    double *tbuf[TF_COUNT];         /* a chunk of each (RUN_CHUNK vertices) */
+    double *ubuf;                   /* a chunk of uv */
+    double *vbuf;                   /* a chunk of estimates or errors */
 } study;
 
 /* Where a mesh sits in the study's loops. */
@@ -254,50 +254,187 @@ typedef struct {
     const double *par;
     char seed[32];
     double rho;
-    const mesh *m;
-    const truth *t;
+    mesh *m;
+    double *normal;                 /* the exact normal (nv by 3) while a spec takes it */
     samp_info info;
     uint32_t index;
 } mesh_ctx;
 
-static unsigned spec_quantities(const run_exp *x, const est_spec *s)
+static int spill_error(const char *what)
 {
-    unsigned qs = run_kind_quantities(s->e->kind);
-    return x->quantities ? qs & x->quantities : qs;
+    HX_ERROR(HX_EIO, "cannot %s the temporary truth file: %s", what, strerror(errno));
 }
 
-/* Append spec k's outputs o on the current mesh to its store: estimates and errors
- * of its quantities (theta's error also at near-umbilic vertices, which carry
- * STORE_UMBILIC), the complete-support bit.                                     */
+/* Evaluate the truth of every vertex of m at its (u,v) once, in chunks (in
+ * parallel within a chunk): the exact normal into mc->normal when a spec takes
+ * it, the near-umbilic bit into the record's flags, and every field the errors
+ * need into its spill file (each chunk at its place).  The exact normal takes
+ * uv's place: uv is grown to 3 doubles per vertex and overwritten from the last
+ * chunk back (each chunk's uv copied out first; a chunk's normals land at or
+ * after its own uv, on chunks already done), so uv (16 bytes per vertex) and the
+ * normal (24) never both exist; m->uv is NULL afterwards either way.          */
+static int truth_eval(study *st, mesh_ctx *mc)
+{
+    const run_exp *x = st->x;
+    mesh *m = mc->m;
+    const surface *sf = mc->sf;
+    const double *par = mc->par;
+    size_t nv = m->nv;
+    truth_need need = st->need;
+    if (!m->uv)
+        HX_ERROR(HX_EINVAL, "%s: a sampled mesh without parameter points (sampler %s)", x->path,
+                 x->samplers[mc->ix.mi]->name);
+    for (int f = 0; f < TF_COUNT; f++)
+        if ((need.spill & (1u << f)) && !st->spill[f] && !(st->spill[f] = tmpfile()))
+            return spill_error("create");
+    double *n = NULL;
+    if (need.normal_input) {
+        n = realloc(m->uv, 3 * (nv ? nv : 1) * sizeof(double));
+        if (!n)
+            HX_ERROR(HX_ENOMEM, "out of memory: exact normals need %.3g MB", 24e-6 * (double) nv);
+        m->uv = n;
+    }
+    unsigned char *flags = st->sm.flags;
+    double *tb[TF_COUNT], *ub = st->ubuf;
+    memcpy(tb, st->tbuf, sizeof tb);
+    size_t nchunk = (nv + RUN_CHUNK - 1) / RUN_CHUNK;
+    for (size_t c = nchunk; c-- > 0;) {
+        size_t i0 = c * RUN_CHUNK, nc = nv - i0 < RUN_CHUNK ? nv - i0 : RUN_CHUNK;
+        memcpy(ub, m->uv + 2 * i0, 2 * nc * sizeof(double));
+#pragma omp parallel for schedule(static)
+        for (long j = 0; j < (long) nc; j++) {
+            size_t i = i0 + (size_t) j;
+            surf_point p;
+            sf->eval(par, ub[2 * j], ub[2 * j + 1], &p);
+            if (n)
+                memcpy(n + 3 * i, p.n, sizeof p.n);
+            memcpy(tb[TF_N] + 3 * j, p.n, sizeof p.n);
+            tb[TF_H][j] = p.H;
+            tb[TF_K][j] = p.K;
+            tb[TF_K1][j] = p.k1;
+            tb[TF_K2][j] = p.k2;
+            memcpy(tb[TF_D1] + 3 * j, p.d1, sizeof p.d1);
+            if (need.umbilic && fabs(p.k1 - p.k2) < x->umbilic)
+                flags[i] |= STORE_UMBILIC;
+        }
+        for (int f = 0; f < TF_COUNT; f++) {
+            if (!(need.spill & (1u << f)))
+                continue;
+            size_t w = sizeof(double) * (size_t) tf_width[f];
+            if (fseeko(st->spill[f], (off_t) (i0 * w), SEEK_SET) != 0 || fwrite(tb[f], w, nc, st->spill[f]) != nc)
+                return spill_error("write");
+        }
+    }
+    for (int f = 0; f < TF_COUNT; f++)
+        if ((need.spill & (1u << f)) && fflush(st->spill[f]) != 0)
+            return spill_error("write");
+    if (n) {
+        mc->normal = n;
+    } else {
+        free(m->uv);
+    }
+    m->uv = NULL;
+    return HX_OK;
+}
+
+/* Outputs o seen from vertex i0 on (a view into the same arrays). */
+static est_out out_from(const est_out *o, size_t i0)
+{
+    est_out v;
+    v.n = o->n ? o->n + 3 * i0 : NULL;
+    v.H = o->H ? o->H + i0 : NULL;
+    v.K = o->K ? o->K + i0 : NULL;
+    v.k1 = o->k1 ? o->k1 + i0 : NULL;
+    v.k2 = o->k2 ? o->k2 + i0 : NULL;
+    v.d1 = o->d1 ? o->d1 + 3 * i0 : NULL;
+    return v;
+}
+
+/* Append spec k's outputs o on the current mesh to its store, streamed in chunks:
+ * per quantity its estimates (when the store keeps them) and its errors (theta's
+ * also at near-umbilic vertices, which carry STORE_UMBILIC), against the truth
+ * read back from the spill files; the flags with the complete-support bit are in
+ * st->flags (spec_flags).                                                        */
 static int store_cell(study *st, const mesh_ctx *mc, int k, const est_out *o, double secs)
 {
     const run_exp *x = st->x;
     const est_spec *s = &x->spec[st->sel[k]];
     unsigned qs = spec_quantities(x, s);
-    const mesh *m = mc->m;
-    store_mesh *sm = &st->sm;
-    if (mask_complete(m, s, st->mask))
-        return HX_ENOMEM;
-    for (size_t i = 0; i < m->nv; i++)
-        sm->flags[i] = (unsigned char) (st->base_flags[i] | (st->mask[i] ? STORE_COMPLETE : 0));
-    for (int q = 0; q < Q_COUNT; q++) {
+    size_t nv = mc->m->nv;
+    store_writer *w = &st->w[k];
+    store_mesh rec = st->sm;
+    rec.flags = st->flags;
+    int rc = store_put_mesh_begin(w, &rec, qs);
+    double *v = st->vbuf;
+    for (int q = 0; q < Q_COUNT && !rc; q++) {
         if (!(qs & (1u << q)))
             continue;
-        double *est = sm->est[q], *err = sm->err[q];
+        for (size_t i0 = 0; i0 < nv && !rc && w->has_est; i0 += RUN_CHUNK) {
+            size_t nc = nv - i0 < RUN_CHUNK ? nv - i0 : RUN_CHUNK;
+            est_out ov = out_from(o, i0);
 #pragma omp parallel for schedule(static)
-        for (long i = 0; i < (long) m->nv; i++) {
-            int skip;
-            est[i] = run_vertex_estimate(q, o, (size_t) i);
-            err[i] = run_vertex_error(q, o, mc->t, (size_t) i, -1.0, &skip);
+            for (long j = 0; j < (long) nc; j++)
+                v[j] = run_vertex_estimate(q, &ov, (size_t) j);
+            rc = store_put_values(w, v, nc);
+        }
+        unsigned fields = quantity_fields(q);
+        for (int f = 0; f < TF_COUNT; f++)
+            if (fields & (1u << f))
+                rewind(st->spill[f]);
+        for (size_t i0 = 0; i0 < nv && !rc; i0 += RUN_CHUNK) {
+            size_t nc = nv - i0 < RUN_CHUNK ? nv - i0 : RUN_CHUNK;
+            est_out ov = out_from(o, i0), tc = {0};
+            double **slot[TF_COUNT] = {&tc.n, &tc.H, &tc.K, &tc.k1, &tc.k2, &tc.d1};
+            for (int f = 0; f < TF_COUNT && !rc; f++) {
+                if (!(fields & (1u << f)))
+                    continue;
+                if (fread(st->tbuf[f], sizeof(double) * (size_t) tf_width[f], nc, st->spill[f]) != nc)
+                    rc = spill_error("read");
+                *slot[f] = st->tbuf[f];
+            }
+            if (rc)
+                break;
+#pragma omp parallel for schedule(static)
+            for (long j = 0; j < (long) nc; j++) {
+                int skip;
+                v[j] = run_vertex_error(q, &ov, &tc, (size_t) j, -1.0, &skip);
+            }
+            rc = store_put_values(w, v, nc);
         }
     }
+    if (!rc)
+        rc = store_put_mesh_end(w);
     st->secs[k][mc->index] = secs;
-    return store_put_mesh(&st->w[k], sm, qs);
+    return rc;
+}
+
+/* Spec s's flags on m: the mesh's (st->sm.flags) with STORE_COMPLETE where its
+ * support is complete (mask_complete, which depends on the mesh and the spec
+ * only, so it is computed before the estimator runs, not beside its outputs).   */
+static int spec_flags(study *st, const mesh *m, const est_spec *s)
+{
+    int rc = mask_complete(m, s, st->flags);
+    if (rc)
+        return rc;
+    for (size_t i = 0; i < m->nv; i++)
+        st->flags[i] = (unsigned char) (st->sm.flags[i] | (st->flags[i] ? STORE_COMPLETE : 0));
+    return HX_OK;
+}
+
+/* Keep only the normal of a normal source's outputs (the rest is not read). */
+static void keep_normal(est_out *o)
+{
+    double *n = o->n;
+    o->n = NULL;
+    est_out_free(o);
+    o->n = n;
 }
 
 /* Run every selected spec on one sampled mesh; normal fields from normal estimators
- * are computed once per mesh and shared.                                          */
-static int run_mesh_specs(study *st, const mesh_ctx *mc, run_event *ev)
+ * are computed once per mesh and shared, each freed after the last spec that
+ * takes it, like the exact normal; the mesh's cached quantities (mesh_need_*)
+ * are dropped after each estimator, so each pays for its own, as in a cell.     */
+static int run_mesh_specs(study *st, mesh_ctx *mc, run_event *ev)
 {
     const run_exp *x = st->x;
     const char *ncache_e[RUN_MAX]; /* source labels: a source with its parameters */
@@ -305,19 +442,25 @@ static int run_mesh_specs(study *st, const mesh_ctx *mc, run_event *ev)
     int ncached = 0, rc = HX_OK;
     for (int k = 0; k < st->nsel && !rc; k++) {
         const est_spec *s = &x->spec[st->sel[k]];
-        const double *nin = mc->t->n;
+        const double *nin = mc->normal;
+        int c = -1;
         if (s->e->needs_normal && s->normal) {
-            int c = 0;
+            c = 0;
             while (c < ncached && strcmp(ncache_e[c], s->source) != 0)
                 c++;
             if (c == ncached) {
                 double ns;
-                if ((rc = est_run(s->normal, s->npar, mc->m, NULL, 1, &ncache[c], &ns)))
+                rc = est_run(s->normal, s->npar, mc->m, NULL, 1, &ncache[c], &ns);
+                mesh_drop_quantities(mc->m);
+                if (rc)
                     break;
+                keep_normal(&ncache[c]);
                 ncache_e[ncached++] = s->source;
             }
             nin = ncache[c].n;
         }
+        if ((rc = spec_flags(st, mc->m, s)) != 0)
+            break;
         ev->spec = s->label;
         ev->spec_index = k;
         if (st->mon && st->mon->cell)
@@ -325,12 +468,26 @@ static int run_mesh_specs(study *st, const mesh_ctx *mc, run_event *ev)
         est_out o;
         double secs;
         rc = est_run(s->e, s->par, mc->m, nin, 0, &o, &secs);
+        mesh_drop_quantities(mc->m);
         if (st->mon && st->mon->cell)
             st->mon->cell(st->mon->ctx, ev, 1);
         if (rc)
             break;
         rc = store_cell(st, mc, k, &o, secs);
         est_out_free(&o);
+        /* Give back a normal no later spec takes. */
+        int later_exact = 0, later_src = 0;
+        for (int l = k + 1; l < st->nsel; l++) {
+            const est_spec *t = &x->spec[st->sel[l]];
+            later_exact |= takes_exact_normal(t);
+            later_src |= c >= 0 && t->e->needs_normal && t->normal && strcmp(t->source, s->source) == 0;
+        }
+        if (!later_exact) {
+            free(mc->normal);
+            mc->normal = NULL;
+        }
+        if (c >= 0 && !later_src)
+            est_out_free(&ncache[c]);
     }
     for (int c = 0; c < ncached; c++)
         est_out_free(&ncache[c]);
@@ -347,16 +504,16 @@ static int mesh_number(const run_exp *x, const mesh_idx *ix)
 }
 
 /* The per-vertex record of the mesh (shared by every spec): flags, hop distance,
- * quality, uv, the mesh's description; the near-umbilic bit where k1, k2 known.   */
-static int fill_record(study *st, const mesh_ctx *mc, const mesh *m, const truth *t)
+ * smallest angle (store_mesh_fill_record), the mesh's description, and room for
+ * a spec's flags.                                                                */
+static int fill_record(study *st, const mesh_ctx *mc, const mesh *m)
 {
     const run_exp *x = st->x;
     store_mesh *sm = &st->sm;
-    unsigned all = 0;
-    for (int k = 0; k < st->nsel; k++)
-        all |= spec_quantities(x, &x->spec[st->sel[k]]);
-    if (store_mesh_fill(sm, m, m->uv, all))
+    if (store_mesh_fill_record(sm, m))
         return HX_ENOMEM;
+    /* sm->flags are the spec-independent flags (truth_eval adds the near-umbilic
+     * bit); a spec's, with its complete bit, go to st->flags (spec_flags).      */
     snprintf(sm->surface, sizeof sm->surface, "%s", mc->sf->name);
     snprintf(sm->sampler, sizeof sm->sampler, "%s", x->samplers[mc->ix.mi]->name);
     snprintf(sm->noise, sizeof sm->noise, "%s", samp_noise_name(x->noise));
@@ -370,19 +527,9 @@ static int fill_record(study *st, const mesh_ctx *mc, const mesh *m, const truth
     sm->seed_index = (uint32_t) mc->ix.sd;
     sm->nseed = (uint32_t) x->nseed;
     mesh_quality(m, &sm->q);
-    free(st->base_flags);
-    free(st->mask);
-    st->base_flags = hx_alloc(m->nv ? m->nv : 1, 1, "vertex flags");
-    st->mask = hx_alloc(m->nv ? m->nv : 1, 1, "support mask");
-    if (!st->base_flags || !st->mask)
-        return HX_ENOMEM;
-    for (size_t i = 0; i < m->nv; i++) {
-        unsigned char f = sm->flags[i];
-        if (t->k1 && fabs(t->k1[i] - t->k2[i]) < x->umbilic)
-            f |= STORE_UMBILIC;
-        st->base_flags[i] = f;
-    }
-    return HX_OK;
+    free(st->flags);
+    st->flags = hx_alloc(m->nv ? m->nv : 1, 1, "support mask");
+    return st->flags ? HX_OK : HX_ENOMEM;
 }
 
 /* Sample the mesh at ix, evaluate its truth and run the specs on it. */
@@ -396,29 +543,24 @@ static int run_one_mesh(study *st, const mesh_idx *ix)
     run_mesh_opts(x, ix->mi, ix->si, ix->ri, ix->sd, &o);
     samp_noise nz = {x->noise, x->sigma[ix->gi], x->power[ix->pi]};
     mesh *m = NULL;
-    truth t = {0};
     int rc = samp_mesh_cached(x->cache_dir[0] ? x->cache_dir : NULL, x->samplers[ix->mi], mc.sf, mc.par, &o, &nz, &m,
                               &mc.info);
     if (rc)
         return rc;
-    if ((rc = truth_eval(mc.sf, mc.par, m, truth_needs(x, st->sel, st->nsel), &t)) != 0 ||
-        (rc = fill_record(st, &mc, m, &t)) != 0) {
-        truth_free(&t);
+    mc.m = m;
+    /* truth_eval consumes uv (estimators never read it; meshes from files have
+     * none): it becomes the exact normal or is freed before the estimators run. */
+    if ((rc = fill_record(st, &mc, m)) != 0 || (rc = truth_eval(st, &mc)) != 0) {
+        free(mc.normal);
         mesh_free(m);
         return rc;
     }
-    /* The truth and uv are stored; estimators never read uv (meshes from files have
-     * none), so give its 16 bytes per vertex back before they run.                */
-    free(m->uv);
-    m->uv = NULL;
-    mc.m = m;
-    mc.t = &t;
     run_event ev = {x->name, mc.sf->name, mc.rho, mc.info.h, x->seed[ix->sd], mc.info.shape, m->nv,
                     ix->sfi, ix->mi, ix->si, (int) mc.index, (int) st->nmesh, NULL, 0, st->nsel};
     if (st->mon && st->mon->mesh)
         st->mon->mesh(st->mon->ctx, &ev);
     rc = run_mesh_specs(st, &mc, &ev);
-    truth_free(&t);
+    free(mc.normal);
     mesh_free(m);
     return rc;
 }
@@ -503,7 +645,14 @@ static int study_run(const run_exp *x, const char *only, const run_cell_sinks *c
     st.threads = 1;
 #endif
     st.nmesh = (uint32_t) (x->nsurf * x->nsamp * x->nrho * x->nsigma * x->npower * x->nsize * x->nseed);
+    st.need = truth_needs(x, st.sel, st.nsel);
     int rc = HX_OK;
+    for (int f = 0; f < TF_COUNT && !rc; f++)
+        if (!(st.tbuf[f] = hx_alloc(RUN_CHUNK * (size_t) tf_width[f], sizeof(double), "truth chunk")))
+            rc = HX_ENOMEM;
+    if (!rc && (!(st.vbuf = hx_alloc(RUN_CHUNK, sizeof(double), "value chunk")) ||
+                !(st.ubuf = hx_alloc(2 * RUN_CHUNK, sizeof(double), "uv chunk"))))
+        rc = HX_ENOMEM;
     for (int k = 0; k < st.nsel && !rc; k++) {
         FILE *fp = sk->store;
         if (!fp) {
@@ -520,6 +669,17 @@ static int study_run(const run_exp *x, const char *only, const run_cell_sinks *c
         rc = store_end(&st.w[k]);
     if (!rc && sk->time)
         rc = store_write_time(sk->time, st.threads, st.secs[0], st.nmesh);
+    /* The run's per-vertex state is not needed for the rows. */
+    store_mesh_free(&st.sm);
+    free(st.flags);
+    st.flags = NULL;
+    for (int f = 0; f < TF_COUNT; f++) {
+        if (st.spill[f])
+            fclose(st.spill[f]);
+        free(st.tbuf[f]);
+    }
+    free(st.vbuf);
+    free(st.ubuf);
     if (!rc && !ck) {
         /* The rows from the stores, by the code of "harness table". */
         run_cell_src src[RUN_MAX];
@@ -544,9 +704,6 @@ static int study_run(const run_exp *x, const char *only, const run_cell_sinks *c
             fclose(st.tmp[k]);
         free(st.secs[k]);
     }
-    store_mesh_free(&st.sm);
-    free(st.base_flags);
-    free(st.mask);
     return rc;
 }
 

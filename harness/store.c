@@ -1,4 +1,6 @@
-/* store.c: per-vertex result stores (format in store.h): writing, reading with the
+/* store.c: per-vertex result stores (format in store.h): writing (a mesh record in
+ * one call, or streamed in pieces: the same bytes, the hashes running over them as
+ * they go), reading with the
  * version, build and hash checks, the per-vertex mesh fields (hop distance to the
  * boundary by mask_hops, one multi-source breadth-first search, O(n); valence; the smallest
  * and largest triangle angle and the longest / shortest edge ratio at each vertex,
@@ -151,8 +153,10 @@ int store_begin(store_writer *w, FILE *fp, const char *name, store_head *h)
     return HX_OK;
 }
 
-int store_put_mesh(store_writer *w, const store_mesh *m, unsigned quantities)
+int store_put_mesh_begin(store_writer *w, const store_mesh *m, unsigned quantities)
 {
+    if (w->open)
+        HX_ERROR(HX_EINVAL, "store %s: a mesh record begun before the last one ended", w->name);
     w->mhash = FNV0;
     w_bytes(w, "MESH", 4);
     w_str(w, m->surface);
@@ -175,12 +179,35 @@ int store_put_mesh(store_writer *w, const store_mesh *m, unsigned quantities)
     w_bytes(w, m->flags, m->nv);
     w_bytes(w, m->hop, m->nv);
     w_angles(w, m->min_angle, m->nv);
+    uint64_t arrays = 0;
     for (int q = 0; q < Q_COUNT; q++)
-        if (quantities & (1u << q)) {
-            if (w->has_est)
-                w_array(w, m->est[q], m->nv, 8);
-            w_array(w, m->err[q], m->nv, 8);
-        }
+        if (quantities & (1u << q))
+            arrays += w->has_est ? 2 : 1;
+    w->left = arrays * (uint64_t) m->nv;
+    w->open = 1;
+    if (w->err)
+        HX_ERROR(HX_EIO, "cannot write the store %s: %s", w->name, strerror(errno));
+    return HX_OK;
+}
+
+int store_put_values(store_writer *w, const double *v, size_t n)
+{
+    if (!w->open || n > w->left)
+        HX_ERROR(HX_EINVAL, "store %s: %zu values more than the mesh record holds", w->name,
+                 w->open ? n - (size_t) w->left : n);
+    w_array(w, v, n, 8);
+    w->left -= n;
+    if (w->err)
+        HX_ERROR(HX_EIO, "cannot write the store %s: %s", w->name, strerror(errno));
+    return HX_OK;
+}
+
+int store_put_mesh_end(store_writer *w)
+{
+    if (!w->open || w->left != 0)
+        HX_ERROR(HX_EINVAL, "store %s: a mesh record ended with %llu values missing", w->name,
+                 (unsigned long long) w->left);
+    w->open = 0;
     uint64_t mh = w->mhash;
     w_u64(w, mh);
     w->written++;
@@ -189,8 +216,23 @@ int store_put_mesh(store_writer *w, const store_mesh *m, unsigned quantities)
     return HX_OK;
 }
 
+int store_put_mesh(store_writer *w, const store_mesh *m, unsigned quantities)
+{
+    int rc = store_put_mesh_begin(w, m, quantities);
+    for (int q = 0; q < Q_COUNT && !rc; q++)
+        if (quantities & (1u << q)) {
+            if (w->has_est)
+                rc = store_put_values(w, m->est[q], m->nv);
+            if (!rc)
+                rc = store_put_values(w, m->err[q], m->nv);
+        }
+    return rc ? rc : store_put_mesh_end(w);
+}
+
 int store_end(store_writer *w)
 {
+    if (w->open)
+        HX_ERROR(HX_EINVAL, "store %s: ended inside a mesh record", w->name);
     if (w->written != w->nmesh)
         HX_ERROR(HX_EINVAL, "store %s: %u meshes written, the header promises %u", w->name, w->written, w->nmesh);
     w_bytes(w, "END!", 4);
@@ -475,14 +517,11 @@ static double dist3(const double *a, const double *b)
     return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
 }
 
-int store_mesh_fill(store_mesh *sm, const mesh *m, const double *uv, unsigned quantities)
+/* flags (the mesh's vflag bits) and hop: the distance to the nearest non-interior
+ * vertex (mask_hops: one breadth-first search from them), saturated at 255.      */
+static int fill_flags_hops(store_mesh *sm, const mesh *m)
 {
     size_t nv = m->nv;
-    sm->nv = nv;
-    if (mesh_room(sm, nv, quantities))
-        return HX_ENOMEM;
-    /* Hop distance to the nearest non-interior vertex (mask_hops: one breadth-first
-     * search from them), saturated at 255.                                        */
     int *hops = hx_alloc(nv ? nv : 1, sizeof *hops, "boundary distances");
     if (!hops)
         return HX_ENOMEM;
@@ -496,6 +535,40 @@ int store_mesh_fill(store_mesh *sm, const mesh *m, const double *uv, unsigned qu
         sm->hop[i] = (unsigned char) (hops[i] > 255 ? 255 : hops[i]);
     }
     free(hops);
+    return HX_OK;
+}
+
+int store_mesh_fill_record(store_mesh *sm, const mesh *m)
+{
+    size_t nv = m->nv, n = nv ? nv : 1;
+    store_mesh_free(sm);   /* cap stays 0: a later store_mesh_fill allocates all */
+    sm->nv = nv;
+    sm->flags = hx_alloc(n, 1, "store flags");
+    sm->hop = hx_alloc(n, 1, "store hop distances");
+    sm->min_angle = hx_alloc(n, sizeof(float), "store angles");
+    if (!sm->flags || !sm->hop || !sm->min_angle || fill_flags_hops(sm, m))
+        return HX_ENOMEM;
+    for (size_t i = 0; i < nv; i++)
+        sm->min_angle[i] = (float) NAN;
+    /* As in store_mesh_fill: the smallest angle of each face at its corners. */
+    for (size_t f = 0; f < m->nf; f++) {
+        const int *t = m->f + 3 * f;
+        const double *p[3] = {m->x + 3 * t[0], m->x + 3 * t[1], m->x + 3 * t[2]};
+        double g[3] = {mesh_corner_deg(p[0], p[1], p[2]), mesh_corner_deg(p[1], p[2], p[0]), mesh_corner_deg(p[2], p[0], p[1])};
+        double lo = fmin(g[0], fmin(g[1], g[2]));
+        for (int c = 0; c < 3; c++)
+            if (!(sm->min_angle[t[c]] <= lo))
+                sm->min_angle[t[c]] = (float) lo;
+    }
+    return HX_OK;
+}
+
+int store_mesh_fill(store_mesh *sm, const mesh *m, const double *uv, unsigned quantities)
+{
+    size_t nv = m->nv;
+    sm->nv = nv;
+    if (mesh_room(sm, nv, quantities) || fill_flags_hops(sm, m))
+        return HX_ENOMEM;
     for (size_t i = 0; i < nv; i++) {
         int len = mesh_ring_len(m, i);
         sm->valence[i] = (unsigned char) (len > 255 ? 255 : len);

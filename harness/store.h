@@ -103,12 +103,25 @@ typedef struct {
     uint64_t hash, mhash;  /* of the whole file, of the current mesh */
     uint32_t nmesh, written;
     int err, has_est;
+    uint64_t left;         /* per-vertex values the open mesh record still needs */
+    int open;              /* a record begun by store_put_mesh_begin */
 } store_writer;
 
 /* Start a store on fp (the header; h->build is set to store_build_id()). */
 int store_begin(store_writer *w, FILE *fp, const char *name, store_head *h);
 /* Append one mesh record (m->est / m->err for h->quantities). */
 int store_put_mesh(store_writer *w, const store_mesh *m, unsigned quantities);
+/* The same record in pieces, so that no whole-mesh array of estimates or errors
+ * is needed (the study runner streams them; the bytes are those of
+ * store_put_mesh): begin writes the record's head and m's flags, hop and
+ * min_angle (m->est and m->err are not read); then the per-vertex arrays follow
+ * in the format's order, each quantity of quantities in Q_ order: its m->nv
+ * estimates when the store keeps them, then its m->nv errors, handed to
+ * store_put_values in pieces of any length; end writes the record's hash and
+ * refuses a record with values missing (store_put_values refuses extra ones).   */
+int store_put_mesh_begin(store_writer *w, const store_mesh *m, unsigned quantities);
+int store_put_values(store_writer *w, const double *v, size_t n);
+int store_put_mesh_end(store_writer *w);
 /* The trailer; refuses when fewer meshes were written than the header promised.  */
 int store_end(store_writer *w);
 
@@ -136,6 +149,10 @@ void store_mesh_free(store_mesh *m);
  * valence, uv, the local quality) from m (rings built; uv may be NULL: then 0),
  * allocating them and est/err of quantities.  HX_OK or HX_ENOMEM.                 */
 int store_mesh_fill(store_mesh *sm, const mesh *m, const double *uv, unsigned quantities);
+/* Only what a writer stores of the mesh: nv, flags (the mesh's vflag bits), hop
+ * and min_angle, equal to store_mesh_fill's; the other arrays are not allocated
+ * (6 bytes per vertex in all; the study runner's record).  HX_OK or HX_ENOMEM.  */
+int store_mesh_fill_record(store_mesh *sm, const mesh *m);
 
 /* The vertex dump of mesh mesh_n (1-based) of the open store r (header read, no
  * mesh yet) to fp: the format of cmd_dump.c (harness picture DUMP.vtx), the

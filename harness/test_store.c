@@ -17,7 +17,16 @@
  *     wrote before dumps moved to stores), on a perturbed grid and on a Delaunay
  *     mesh; a dump of a cell whose study changed is refused;
  *   - bad stores: another build, another format version, an old text cell, a
- *     truncated or altered file are refused naming the cell and "rm CELL".      */
+ *     truncated or altered file are refused naming the cell and "rm CELL";
+ *   - the chunked writer (store_put_mesh_begin / store_put_values / end) writes
+ *     the bytes of store_put_mesh whatever the piece sizes, and refuses a value
+ *     too many, a record ended short and a store ended inside a record;
+ *   - the runner's streamed errors (truth spilled and read back in chunks, the
+ *     errors streamed into the store) are bit for bit the errors and estimates
+ *     computed here from whole arrays (est_run, the surface's eval at every
+ *     vertex, run_vertex_error) on a mesh of several chunks, for a spec taking the
+ *     exact normal, one taking an estimated normal and a tensor fit, with the
+ *     estimates stored (a histogram study).                                       */
 #include "cmds.h"
 #include "hx.h"
 #include "hxtest.h"
@@ -457,6 +466,196 @@ static void test_dump(void)
     CHECK(access(out, F_OK) != 0);
 }
 
+/* A record of nv vertices with quantities qs and values of every kind (NaN too). */
+static void fake_record(store_mesh *m, size_t nv, unsigned qs)
+{
+    memset(m, 0, sizeof *m);
+    snprintf(m->surface, sizeof m->surface, "expgraph");
+    snprintf(m->sampler, sizeof m->sampler, "grid");
+    snprintf(m->noise, sizeof m->noise, "none");
+    m->rho = 0.3;
+    m->h = 0.01;
+    m->seed = 7;
+    m->nseed = 1;
+    m->nv = nv;
+    m->flags = calloc(nv, 1);
+    m->hop = calloc(nv, 1);
+    m->min_angle = calloc(nv, sizeof(float));
+    for (size_t i = 0; i < nv; i++) {
+        m->flags[i] = (unsigned char) (i % 32);
+        m->hop[i] = (unsigned char) (i % 256);
+        m->min_angle[i] = i % 17 == 0 ? (float) NAN : (float) (i % 6000) / 100.0f;
+    }
+    for (int q = 0; q < Q_COUNT; q++)
+        if (qs & (1u << q)) {
+            m->est[q] = malloc(nv * sizeof(double));
+            m->err[q] = malloc(nv * sizeof(double));
+            for (size_t i = 0; i < nv; i++) {
+                m->est[q][i] = i % 13 == 0 ? (double) NAN : sin((double) (i + 31 * (size_t) q));
+                m->err[q][i] = i % 11 == 0 ? (double) INFINITY : 1e-3 * cos((double) i * 0.7 + q);
+            }
+        }
+}
+
+static long stream_bytes(FILE *fp, char **buf)
+{
+    long n = ftell(fp);
+    rewind(fp);
+    *buf = malloc((size_t) n + 1);
+    if (!*buf || fread(*buf, 1, (size_t) n, fp) != (size_t) n)
+        return -1;
+    return n;
+}
+
+/* store_put_mesh against the chunked writer, with and without estimates. */
+static void test_chunked_writer(void)
+{
+    const size_t nv = 3001;
+    const unsigned qs = (1u << Q_H) | (1u << Q_K) | (1u << Q_THETA);
+    const size_t piece[] = {1, 7, 1000, 4096};
+    for (int has_est = 0; has_est < 2; has_est++) {
+        store_mesh m;
+        fake_record(&m, nv, qs);
+        store_head h;
+        memset(&h, 0, sizeof h);
+        snprintf(h.study, sizeof h.study, "chunks");
+        snprintf(h.spec, sizeof h.spec, "jet3");
+        h.has_est = has_est;
+        h.quantities = qs;
+        h.umbilic = 1e-3;
+        h.nmesh = 2;
+        FILE *a = tmpfile(), *b = tmpfile();
+        store_writer wa, wb;
+        CHECK(a && b);
+        if (!a || !b)
+            return;
+        CHECK(store_begin(&wa, a, "whole", &h) == HX_OK);
+        CHECK(store_begin(&wb, b, "chunked", &h) == HX_OK);
+        for (int rec = 0; rec < 2; rec++) {
+            CHECK(store_put_mesh(&wa, &m, qs) == HX_OK);
+            CHECK(store_put_mesh_begin(&wb, &m, qs) == HX_OK);
+            int k = rec;   /* a different piece pattern per record */
+            for (int q = 0; q < Q_COUNT; q++) {
+                if (!(qs & (1u << q)))
+                    continue;
+                for (int part = 0; part < 1 + has_est; part++) {
+                    const double *v = part == 0 && has_est ? m.est[q] : m.err[q];
+                    for (size_t i = 0; i < nv;) {
+                        size_t n = piece[k++ % 4];
+                        n = n < nv - i ? n : nv - i;
+                        CHECK(store_put_values(&wb, v + i, n) == HX_OK);
+                        i += n;
+                    }
+                }
+            }
+            CHECK(store_put_mesh_end(&wb) == HX_OK);
+        }
+        CHECK(store_end(&wa) == HX_OK);
+        CHECK(store_end(&wb) == HX_OK);
+        char *ba = NULL, *bb = NULL;
+        long na = stream_bytes(a, &ba), nb = stream_bytes(b, &bb);
+        CHECK(na > (long) (2 * nv * (has_est ? 6 : 3) * 8) && na == nb && memcmp(ba, bb, (size_t) na) == 0);
+        free(ba);
+        free(bb);
+        /* A value too many, a record ended short, a store ended inside a record. */
+        rewind(b);
+        h.nmesh = 1;
+        int quiet = hx_set_quiet(1);
+        CHECK(store_begin(&wb, b, "chunked", &h) == HX_OK);
+        CHECK(store_put_mesh_begin(&wb, &m, qs) == HX_OK);
+        CHECK(store_put_values(&wb, m.err[Q_H], nv) == HX_OK);
+        CHECK(store_put_mesh_end(&wb) == HX_EINVAL);
+        CHECK(store_end(&wb) == HX_EINVAL);
+        CHECK(store_put_values(&wb, m.err[Q_H], nv * (has_est ? 6 : 3)) == HX_EINVAL);
+        CHECK(store_put_mesh_begin(&wb, &m, qs) == HX_EINVAL);
+        hx_set_quiet(quiet);
+        fclose(a);
+        fclose(b);
+        store_mesh_free(&m);
+    }
+}
+
+/* A study's streamed cells against errors and estimates from whole arrays. */
+static void test_streamed_exact(void)
+{
+    static const char *const specs[] = {"tangent", "tangent@normal_max", "jet3"};
+    run_exp x;
+    /* 151 x 151 = 22801 vertices: more than one chunk of the runner (16384). */
+    CHECK(run_parse_text("stream.exp", "surface = expgraph\ngrid = 151x151\nrho = 0.3\n"
+                                       "estimators = tangent tangent@normal_max jet3\nquantities = H K theta\n"
+                                       "histogram = -1 1 11\n", &x) == HX_OK);
+    mesh *m = NULL;
+    samp_info info;
+    CHECK(run_resample_mesh(&x, 0, NULL, &m, &info) == HX_OK);
+    if (!m)
+        return;
+    size_t nv = m->nv;
+    CHECK(nv == 22801);
+    est_out t;
+    memset(&t, 0, sizeof t);
+    t.n = malloc(3 * nv * sizeof(double));
+    t.H = malloc(nv * sizeof(double));
+    t.K = malloc(nv * sizeof(double));
+    t.k1 = malloc(nv * sizeof(double));
+    t.k2 = malloc(nv * sizeof(double));
+    t.d1 = malloc(3 * nv * sizeof(double));
+    for (size_t i = 0; i < nv; i++) {
+        surf_point p;
+        x.surf[0]->eval(x.par[0], m->uv[2 * i], m->uv[2 * i + 1], &p);
+        memcpy(t.n + 3 * i, p.n, sizeof p.n);
+        memcpy(t.d1 + 3 * i, p.d1, sizeof p.d1);
+        t.H[i] = p.H;
+        t.K[i] = p.K;
+        t.k1[i] = p.k1;
+        t.k2[i] = p.k2;
+    }
+    for (int k = 0; k < 3; k++) {
+        char path[600];
+        CHECK(make_cell(&x, k, "stream", 2, path, sizeof path) == HX_OK);
+        const est_spec *s = &x.spec[k];
+        est_out nrm, o;
+        double secs;
+        memset(&nrm, 0, sizeof nrm);
+        const double *nin = t.n;
+        if (s->normal) {
+            CHECK(est_run(s->normal, s->npar, m, NULL, 1, &nrm, &secs) == HX_OK);
+            nin = nrm.n;
+        }
+        CHECK(est_run(s->e, s->par, m, nin, 0, &o, &secs) == HX_OK);
+        store_reader r;
+        store_mesh sm;
+        memset(&sm, 0, sizeof sm);
+        long bad_err = 0, bad_est = 0, checked = 0;
+        if (store_open(&r, path) == HX_OK && store_next_mesh(&r, &sm) == HX_OK && sm.nv == nv) {
+            CHECK(r.h.has_est);
+            for (int q = 0; q < Q_COUNT; q++) {
+                if (!(r.h.quantities & (1u << q)))
+                    continue;
+                for (size_t i = 0; i < nv; i++) {
+                    int skip;
+                    double e = run_vertex_error(q, &o, &t, i, -1.0, &skip), v = run_vertex_estimate(q, &o, i);
+                    bad_err += memcmp(&e, &sm.err[q][i], sizeof e) != 0;
+                    bad_est += memcmp(&v, &sm.est[q][i], sizeof v) != 0;
+                    checked++;
+                }
+            }
+        } else {
+            CHECK(0);
+        }
+        store_close(&r);
+        CHECK(checked == (long) nv * (k == 2 ? 3 : 1));
+        if (bad_err || bad_est)
+            fprintf(stderr, "  %s: %ld errors and %ld estimates differ from whole arrays\n", specs[k], bad_err,
+                    bad_est);
+        CHECK(bad_err == 0 && bad_est == 0);
+        store_mesh_free(&sm);
+        est_out_free(&o);
+        est_out_free(&nrm);
+    }
+    est_out_free(&t);
+    mesh_free(m);
+}
+
 void test_store(void)
 {
     snprintf(dir, sizeof dir, "/tmp/hx-store-XXXXXX");
@@ -470,6 +669,8 @@ void test_store(void)
     test_measures();
     test_refused();
     test_dump();
+    test_chunked_writer();
+    test_streamed_exact();
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
     CHECK(system(cmd) == 0);
