@@ -24,9 +24,10 @@
  * Degenerate faces (zero area) get weight 0 and are skipped; a vertex without a
  * face of positive weight (isolated, non-manifold) gets NaN.  Boundary vertices use
  * the faces they have.
- * Cost: the corner weights are the mesh's shared corner areas (computed once per
- * mesh, 24 bytes per face); nothing else is allocated (the per-face array of the
- * first version cost a page fault per 4 KB); each face tensor is computed at its corners as they are visited,
+ * Cost: nothing is allocated (the per-face array of the first version cost a page
+ * fault per 4 KB; the mesh's shared corner-area cache, 24 bytes per face, is not
+ * used either, since the corner areas cost little beside the face's solve and the
+ * cache made rusinkiewicz the largest study at 1e7 vertices); each face tensor is computed at its corners as they are visited,
  * with a small per-thread cache (the vertex loop's scratch, harness/vloop.h) that saves the recomputation for the
  * neighbour visited next (a third of the faces on grids; a hit gives the same bits),
  * so the results do not depend on the thread count.                              */
@@ -69,8 +70,8 @@ static int rz_face_qr(const double eu[3], const double ew[3], const double yu[3]
     return 0;
 }
 
-/* Face t = (p0, p1, p2): the corners' mixed Voronoi areas from the mesh's shared
- * cache (mesh_need_corner_area, harness/mesh.h: Meyer et al. 2003, Fig. 4, the
+/* Face t = (p0, p1, p2): the corners' mixed Voronoi areas (mesh_corner_areas,
+ * harness/mesh.h, the function that fills the mesh's shared cache: Meyer et al. 2003, Fig. 4, the
  * Voronoi part for non-obtuse faces, half the area at an obtuse corner, a quarter
  * at the others; 0 for a degenerate face), the face frame
  * u = unit(p1 - p0), nf = unit((p1 - p0) x (p2 - p0)), w = nf x u, and the
@@ -81,7 +82,7 @@ static int rz_face_qr(const double eu[3], const double ew[3], const double yu[3]
  * solved by its adjugate (one division) after lsq_chol's conditioning bound
  * (harness/lsq.h) in closed form; when that fails (a sliver face) GSL's Householder
  * QR solves the 6 by 3 system, as the method always did.  NaN tensor for non-finite normals or a QR failure.        */
-static void rz_face(const mesh *m, const double *n, const double *corner, size_t t, rz_face_t *F)
+static void rz_face(const mesh *m, const double *n, size_t t, rz_face_t *F)
 {
     const int *ft = m->f + 3 * t;
     vec3 p0 = v3_load(m->x + 3 * ft[0]), p1 = v3_load(m->x + 3 * ft[1]), p2 = v3_load(m->x + 3 * ft[2]);
@@ -91,10 +92,8 @@ static void rz_face(const mesh *m, const double *n, const double *corner, size_t
     double twice = v3_norm(cr);
     double *wt = F->wt;
     F->face = (long) t;
-    /* The corners' mixed areas: the mesh's shared cache (0 0 0 for a zero-area face). */
-    wt[0] = corner[3 * t];
-    wt[1] = corner[3 * t + 1];
-    wt[2] = corner[3 * t + 2];
+    /* The corners' mixed areas (0 0 0 for a zero-area face). */
+    mesh_corner_areas(m, t, wt);
     if (!(wt[0] + wt[1] + wt[2] > 0.0))
         return; /* zero area: the face carries no weight (inherent, not a tolerance) */
     double itw = 1.0 / twice;
@@ -150,7 +149,6 @@ static void rz_face(const mesh *m, const double *n, const double *corner, size_t
 typedef struct {
     const mesh *m;
     const double *n;
-    const double *corner; /* mesh_need_corner_area: 3 per face */
     est_out *out;
 } rz_ctx;
 
@@ -197,7 +195,7 @@ static void rz_vertex(const void *ctx, void *scratch, size_t i)
         int c = ft[0] == (int) i ? 0 : ft[1] == (int) i ? 1 : 2;
         rz_face_t *F = cache + (rf[j] & (RZ_CACHE - 1));
         if (F->face != rf[j])
-            rz_face(m, n, cx->corner, (size_t) rf[j], F);
+            rz_face(m, n, (size_t) rf[j], F);
         double wt = F->wt[c];
         if (!(wt > 0.0))
             continue; /* degenerate face: no weight */
@@ -232,10 +230,7 @@ static void rz_vertex(const void *ctx, void *scratch, size_t i)
 static int rusinkiewicz_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
-    const double *corner = mesh_need_corner_area(m);
-    if (!corner)
-        return HX_ENOMEM;
-    rz_ctx c = {m, n, corner, out};
+    rz_ctx c = {m, n, out};
     int status;
     VLOOP_RUN(status, m, &c, &rz_scratch, rz_vertex);
     return status;
