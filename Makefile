@@ -142,10 +142,13 @@ table_cmd   = $(BIN)/harness table --study $($1.exp) -o $($1.table) $($1.cells)
 # Figures go through "harness plot" / "harness picture" (harness/cmd_plot.c,
 # cmd_picture.c), the same path as a user's plot; they write PNG and PDF atomically.
 figure_cmd  = $(BIN)/harness plot $($1.table) --layout $($1.plot) --title $($1.title) -o $@
-# The vertex dump (CELL.vtx) of the study's "dump" estimator is computed from its
-# cell's store ("harness dump", harness/dump.c; no estimator runs).
-dump_cmd    = $(BIN)/harness dump $($1.dumpcell) -o $@
-meshfig_cmd = $(BIN)/harness picture $($1.dumpcell).vtx --title $($1.meshtitle) -o $@
+# The vertex dump (CELL.vtx) of each of the study's "dump" specs is computed from its
+# cell's store ("harness dump", harness/dump.c; no estimator runs), on mesh
+# STUDY.dumpmesh; TABLE-mesh.tsv describes that mesh (for the report's caption);
+# the picture draws one panel per dump on one colour scale.
+dump_cmd     = $(BIN)/harness dump $< --mesh $($1.dumpmesh) -o $@
+meshinfo_cmd = $(BIN)/harness dump $< --mesh $($1.dumpmesh) --info $@
+meshfig_cmd  = $(BIN)/harness picture $($1.dumpvtx) --title $($1.meshtitle) -o $@
 
 # The report: the templates scripts/report/*.md.in filled from the tables by
 # "harness report" (cmd_report.c; the language: scripts/report/README.md).

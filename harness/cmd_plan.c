@@ -13,7 +13,10 @@
  *   else empty) STUDY.side (layout summary: TABLE-long.tsv,
  *   histogram: TABLE-stats.tsv) STUDY.longtab (the table of long rows, for
  *   "harness orders") STUDY.plot STUDY.figure STUDY.title (shell-quoted)
- *   STUDY.dump STUDY.dumpcell STUDY.meshfig STUDY.meshtitle STUDY.stamps
+ *   STUDY.dump STUDY.dumpcell (the cells of the key dump's specs) STUDY.dumpvtx
+ *   (their dumps) STUDY.dumpmesh (the mesh drawn, 1-based) STUDY.meshinfo
+ *   (TABLE-mesh.tsv: that mesh's surface, sampler, h, vertices ..., for the
+ *   report's caption) STUDY.meshfig STUDY.meshtitle STUDY.stamps
  * and the rules: one per cell, with its spec (target-specific CELL_ONLY, shell-
  * quoted; CELL_EXP, CELL_STUDY) and its exact prerequisites
  *     DIR/cells/STUDY/STEM.cell: DIR/cells/STUDY/STEM.key $(B)/estimators/EST.o
@@ -25,8 +28,10 @@
  * (grouped with its side and angle tables) on the cells and
  * DIR/cells/STUDY/table.stamp; the
  * figure on the table, scripts/PLOT.gp, $(GP_LIB) and DIR/cells/STUDY/figure.stamp;
- * the dump (STEM.cell.vtx, dump_cmd) on the dump cell; the mesh figure on the
- * dump, scripts/meshcolor.gp and figure.stamp.
+ * each dump (STEM.cell.vtx, dump_cmd, of mesh STUDY.dumpmesh) on its cell; the
+ * mesh table (meshinfo_cmd) on the first dump cell; the mesh figure (one panel
+ * per dump, meshfig_cmd) on the dumps, the mesh table, scripts/meshcolor.gp and
+ * figure.stamp.
  *
  * Stamps (unless --no-stamps): small text files, each rewritten only when its
  * content changes, so its modification time moves only then and make reruns
@@ -66,6 +71,7 @@
  * A study name and file path must be make-safe ([A-Za-z0-9_.+-] and '/').       */
 #include "cmds.h"
 
+#include "dump.h"
 #include "hx.h"
 #include "out.h"
 #include "run.h"
@@ -492,10 +498,12 @@ static int plan_study(plan_ctx *pc, const run_exp *x, FILE *mk)
     if (!mem_text(rf, &raw))
         return HX_ENOMEM;
 
-    int dump = -1;
-    for (int i = 0; i < x->nspec; i++)
-        if (dump < 0 && x->dump[0] && run_is_dump(x, x->spec_text[i]))
-            dump = i;
+    int didx[DUMP_MAXSPEC], ndump = 0;
+    uint32_t dmesh = 1;
+    if (dump_spec_list(x, x->path, didx, &ndump, &dmesh)) {
+        free(raw);
+        return HX_EINVAL;
+    }
 
     fprintf(mk, "\n# ---- study %s: %s\nPLAN_EXPS += %s\n%s.exp := %s\n%s.cells :=", S, x->path, S, S,
             x->path, S);
@@ -520,18 +528,21 @@ static int plan_study(plan_ctx *pc, const run_exp *x, FILE *mk)
     put_shell(mk, x->title);
     fprintf(mk, "\n%s.dump := ", S);
     put_make(mk, x->dump);
-    fprintf(mk, "\n%s.dumpcell := ", S);
-    if (dump >= 0)
-        fprintf(mk, "%s/%s.cell", dir, stems[dump]);
+    fprintf(mk, "\n%s.dumpcell :=", S);
+    for (int k = 0; k < ndump; k++)
+        fprintf(mk, " %s/%s.cell", dir, stems[didx[k]]);
+    fprintf(mk, "\n%s.dumpvtx :=", S);
+    for (int k = 0; k < ndump; k++)
+        fprintf(mk, " %s/%s.cell.vtx", dir, stems[didx[k]]);
+    fprintf(mk, "\n%s.dumpmesh := %u\n%s.meshinfo := ", S, dmesh, S);
+    if (ndump)
+        fprintf(mk, "%s/%s-mesh.tsv", R, S);
     fprintf(mk, "\n%s.meshfig := ", S);
-    if (dump >= 0)
+    if (ndump)
         fprintf(mk, "%s/%s-mesh.png", R, S);
     fprintf(mk, "\n%s.meshtitle := ", S);
-    if (dump >= 0) {
-        char mt[400];
-        snprintf(mt, sizeof mt, "%s: error of %s", x->title, x->dump);
-        put_shell(mk, mt);
-    }
+    if (ndump)
+        put_shell(mk, x->title);
     fprintf(mk, "\n%s.stamps :=", S);
     for (int i = 0; i < x->nspec; i++)
         fprintf(mk, " %s/%s.key", dir, stems[i]);
@@ -580,12 +591,15 @@ static int plan_study(plan_ctx *pc, const run_exp *x, FILE *mk)
         if (x->plot[0])
             fprintf(mk, "%s/%s.png: %s scripts/%s.gp $(GP_LIB) %s/figure.stamp\n\t$(call figure_cmd,%s)\n", R,
                     S, table, x->plot, dir, S);
-        if (dump >= 0)
+        for (int k = 0; k < ndump; k++)
+            fprintf(mk, "%s/%s.cell.vtx: %s/%s.cell %s/figure.stamp | $(BIN)/harness\n\t$(call dump_cmd,%s)\n",
+                    dir, stems[didx[k]], dir, stems[didx[k]], dir, S);
+        if (ndump)
             fprintf(mk,
-                    "%s/%s.cell.vtx: %s/%s.cell %s/figure.stamp | $(BIN)/harness\n\t$(call dump_cmd,%s)\n"
-                    "%s/%s-mesh.png: %s/%s.cell.vtx scripts/meshcolor.gp %s/figure.stamp\n"
+                    "%s/%s-mesh.tsv: %s/%s.cell %s/figure.stamp | $(BIN)/harness\n\t$(call meshinfo_cmd,%s)\n"
+                    "%s/%s-mesh.png: $(%s.dumpvtx) %s/%s-mesh.tsv scripts/meshcolor.gp %s/figure.stamp\n"
                     "\t$(call meshfig_cmd,%s)\n",
-                    dir, stems[dump], dir, stems[dump], dir, S, R, S, dir, stems[dump], dir, S);
+                    R, S, dir, stems[didx[0]], dir, S, R, S, S, R, S, dir, S);
         rc =
             pathf(path, sizeof path, "%s/table.stamp", dir) ? HX_EINVAL : stamp(pc, path, fill_table, x, raw);
     }

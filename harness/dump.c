@@ -19,7 +19,9 @@
  * editing it reruns no cell.                                                     */
 #include "store.h"
 
+#include "dump.h"
 #include "hx.h"
+#include "num.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -106,4 +108,72 @@ int store_write_dump(FILE *fp, store_reader *r, uint32_t mesh_n, const run_exp *
     mesh_free(m);
     store_mesh_free(&sm);
     return rc;
+}
+
+/* ---- the key dump's panels (figure.h) --------------------------------------------- */
+
+int dump_spec_list(const run_exp *x, const char *where, int *idx, int *n, uint32_t *mesh_n)
+{
+    *n = 0;
+    *mesh_n = 1;
+    if (!x->dump[0])
+        return HX_OK;
+    char text[sizeof x->dump], specs[sizeof x->dump] = "";
+    snprintf(text, sizeof text, "%s", x->dump);
+    /* mesh=N: a word at parenthesis depth 0 (no spec starts with "mesh="). */
+    int depth = 0, have_mesh = 0;
+    size_t len = 0;
+    for (char *w = text; *w;) {
+        while (*w == ' ' || *w == '\t' || (*w == ',' && depth == 0))
+            w++;
+        if (!*w)
+            break;
+        char *e = w;
+        while (*e && (depth > 0 || (*e != ' ' && *e != '\t' && *e != ','))) {
+            depth += *e == '(';
+            depth -= *e == ')' && depth > 0;
+            e++;
+        }
+        char save = *e;
+        *e = '\0';
+        if (strncmp(w, "mesh=", 5) == 0) {
+            long v;
+            uint32_t nm = run_mesh_count(x);
+            if (have_mesh)
+                HX_ERROR(HX_EINVAL, "%s: dump: mesh= given twice", where);
+            if (num_long_q(w + 5, 1, (long) nm, &v))
+                HX_ERROR(HX_EINVAL, "%s: dump: '%s': the study has %u mesh%s; give mesh=1..%u (in the order "
+                         "surface, sampler, rho, sigma, noise_power, size, seed; harness dump --list CELL)",
+                         where, w, nm, nm == 1 ? "" : "es", nm);
+            *mesh_n = (uint32_t) v;
+            have_mesh = 1;
+        } else {
+            len += (size_t) snprintf(specs + len, sizeof specs - len, "%s%s", len ? " " : "", w);
+        }
+        *e = save;
+        w = e;
+    }
+    if (!specs[0])
+        HX_ERROR(HX_EINVAL, "%s: dump: no estimator spec (dump = SPEC [SPEC ...] [mesh=N])", where);
+    est_spec sp[DUMP_MAXSPEC];
+    char w2[700];
+    snprintf(w2, sizeof w2, "%s: dump", where);
+    if (est_spec_list(w2, specs, x->normals, sp, NULL, DUMP_MAXSPEC, n))
+        return HX_EINVAL;
+    for (int k = 0; k < *n; k++) {
+        idx[k] = -1;
+        for (int i = 0; i < x->nspec && idx[k] < 0; i++)
+            if (strcmp(sp[k].label, x->spec[i].label) == 0)
+                idx[k] = i;
+        if (idx[k] < 0) {
+            char list[1024];
+            size_t l = 0;
+            list[0] = '\0';
+            for (int i = 0; i < x->nspec && l + 1 < sizeof list; i++)
+                l += (size_t) snprintf(list + l, sizeof list - l, "%s%s", i ? " " : "", x->spec[i].label);
+            HX_ERROR(HX_EINVAL, "%s: dump: '%s' is not one of the study's estimators (%s)", where, sp[k].label,
+                     list);
+        }
+    }
+    return HX_OK;
 }

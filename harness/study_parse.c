@@ -7,6 +7,7 @@
  * sampler is refused naming the sampler it belongs to.  Numbers go through num.h. */
 #include "run.h"
 
+#include "dump.h"
 #include "num.h"
 
 #include <ctype.h>
@@ -22,6 +23,7 @@ static int quiet_old, quiet_rc;
 typedef struct {               /* what is applied after the whole file is read */
     char params[512], specs[4096];
     int spec_line, params_line;
+    int dump_line;             /* the key dump's line, for check_dump */
     struct {
         char key[32], val[256];
         int line;
@@ -281,13 +283,27 @@ static int k_histogram(run_exp *x, pctx *c, const char *where, char *val)
     return HX_OK;
 }
 
+/* dump = SPEC [SPEC ...] [mesh=N]: the mesh picture's panels (figure.h,
+ * dump_spec_list reads the text back); checked once the specs and the meshes are
+ * known (check_dump, from apply_specs), errors at the key's line.              */
 static int k_dump(run_exp *x, pctx *c, const char *where, char *val)
 {
     (void) c;
     if (strlen(val) >= sizeof x->dump)
-        HX_ERROR(HX_EINVAL, "%s: dump: '%s' is too long", where, val);
+        HX_ERROR(HX_EINVAL, "%s: dump: '%s' is too long (at most %zu characters)", where, val, sizeof x->dump - 1);
     snprintf(x->dump, sizeof x->dump, "%s", val);
     return HX_OK;
+}
+
+static int check_dump(const run_exp *x, const pctx *c, const char *name)
+{
+    if (!x->dump[0])
+        return HX_OK;
+    char where[600];
+    snprintf(where, sizeof where, "%s:%d", name, c->dump_line);
+    int idx[DUMP_MAXSPEC], n;
+    uint32_t mesh_n;
+    return dump_spec_list(x, where, idx, &n, &mesh_n);
 }
 
 static int k_layout(run_exp *x, pctx *c, const char *where, char *val)
@@ -370,7 +386,7 @@ static const struct {
     {"umbilic", k_umbilic, "theta skips vertices with |k1 - k2| below this (default 1e-3)"},
     {"threads", k_threads, "OpenMP threads, 0 = all (default 0)"},
     {"histogram", k_histogram, "lo hi bins: histograms of the first quantity's estimates"},
-    {"dump", k_dump, "one estimator spec whose per-vertex errors are dumped for a mesh picture"},
+    {"dump", k_dump, "SPEC ... [mesh=N]: the mesh picture, one panel per spec (of the study's), mesh N (default 1)"},
     {"layout", k_layout, "long | summary | histogram: the table's shape (default long)"},
     {"measure", k_measure, "interior | complete | common: the vertices a table compares (default complete)"},
     {"angle_bins", k_angle_bins, "lo hi bins (degrees): TABLE-angle.tsv, error binned by the vertex's smallest angle"},
@@ -468,6 +484,8 @@ static int parse_line(run_exp *x, pctx *c, int *have, const char *name, int line
         c->spec_line = lineno;
     if (keys[k].set == k_params)
         c->params_line = lineno;
+    if (keys[k].set == k_dump)
+        c->dump_line = lineno;
     if (keys[k].set == k_h || keys[k].set == k_grid)
         x->h_line = lineno;
     return keys[k].set(x, c, where, val);
@@ -531,14 +549,7 @@ static int apply_specs(run_exp *x, pctx *c, const char *name)
     snprintf(where, sizeof where, "%s:%d: estimators", name, c->spec_line);
     if (est_spec_list(where, c->specs, x->normals, x->spec, x->spec_text, RUN_MAX, &x->nspec))
         return HX_EINVAL;
-    if (x->dump[0]) {
-        int found = 0;
-        for (int i = 0; i < x->nspec; i++)
-            found |= run_is_dump(x, x->spec_text[i]);
-        if (!found)
-            HX_ERROR(HX_EINVAL, "%s: dump: '%s' is not one of the study's estimators", name, x->dump);
-    }
-    return HX_OK;
+    return check_dump(x, c, name);
 }
 
 /* Every mesh of the study planned before any work: samplers, sizes, rho checked. */

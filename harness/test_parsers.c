@@ -285,6 +285,7 @@ static void test_study(void)
          "measure = interior\nplot = convergence\ntitle = x\nnormals = normal_area\n"
          "angle_bins = 0 60 6\n# a comment\n\n", NULL},
         {ST_OK "sampler = grid anisotropic\naspect = 2\ndiagonal = anti\n", NULL},
+        {ST_OK "normals = exact\n", NULL},
         {ST_OK "noise = normal\nsigma = 0.1 0.2\nnoise_power = 2\n", NULL},
         {ST_OK "histogram = -1 1 10\nlayout = histogram\ndump = tangent\n", NULL},
         {"surface = expgraph\nh = 0.2\nestimators = tangent\nsurface = torus\n", "t.exp:4: key 'surface' given twice"},
@@ -342,7 +343,7 @@ static void test_study(void)
                "aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa"
                "aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa\n",
          "t.exp:4: plot:"},
-        {ST_OK "dump = jet3\n", "t.exp: dump: 'jet3' is not one of the study's estimators"},
+        {ST_OK "dump = jet3\n", "t.exp:4: dump: 'jet3' is not one of the study's estimators"},
         {ST_OK "dump = aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa"
                "aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa"
                "aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa\n",

@@ -397,7 +397,9 @@ static void test_provenance(void)
 
 /* 76-fitted-normals: each expectation's sentence on tables whose RMS orders are
  * exact (stable_mean@jet3 and euler_fit@jet3 order 1, gi_cubic@jet3 order 2,
- * stable_mean@normal_max order 0), and its negation when an order moves away. */
+ * stable_mean@normal_max order 0), and its negation when an order moves away;
+ * the mesh picture's caption takes surface, sampler, h, vertices ... from the
+ * study's TABLE-mesh.tsv (harness dump --info).                                */
 static void test_fitted_normals(void)
 {
     curve cv[] = {{"stable_mean", "jet3", "H", 0.01, 1, 0.05, 1, 10},
@@ -406,8 +408,16 @@ static void test_fitted_normals(void)
                   {"stable_mean", "normal_max", "H", 0.01, 0, 0.05, 0, 10}};
     write_study("fitted-normals.tsv", "expgraph", cv, 4, 1);
     write_study("fitted-normals-delaunay.tsv", "torus", cv, 4, 1);
+    /* the mesh picture's row (harness dump --info), for its caption */
+    put("fitted-normals-delaunay-mesh.tsv",
+        "study\tspec\tquantity\tmesh\tnmesh\tsurface\tsampler\tnoise\trho\tsigma\tnoise_power\th\tspacing\tseed\t"
+        "vertices\tinterior\tmin_angle\tmax_angle\n"
+        "fitted-normals-delaunay\ttangent@normal_max\tH\t4\t6\ttorus\tdelaunay\tnone\t0\t0\t1\t0.1\t0.099998\t1\t"
+        "3948\t3948\t0.5744\t170.2919\n");
     const char *tm = "scripts/report/76-fitted-normals.md.in";
     char *o = fill_file(tm);
+    CHECK(o && strstr(o, "the delaunay mesh of the\ntorus (rho = 0) at h = 0.1, seed 1, with\n3948 vertices (3948 "
+                         "interior; mesh 4 of the study's\n6; smallest triangle angle 0.57 degrees)"));
     CHECK(o && strstr(o, "- perturbed grid, expgraph: stable_mean@jet3 (H) converges at order about 1 in RMS (1.00"));
     CHECK(o && strstr(o, "- perturbed grid, expgraph: euler_fit@jet3 (H) converges at order about 1 in RMS"));
     CHECK(o && strstr(o, "- perturbed grid, expgraph: gi_cubic@jet3 (H) converges at order about 2 in RMS (2.00"));
@@ -460,7 +470,8 @@ void test_report(void)
     test_no_typed_numbers();
     test_orders();
     test_provenance();
-    const char *files[] = {"t.tsv", "fig4-top.tsv", "sphere.tsv", "table1.tsv", "reference/paper/langer2007.tsv"};
+    const char *files[] = {"t.tsv", "fig4-top.tsv", "sphere.tsv", "table1.tsv", "reference/paper/langer2007.tsv",
+                           "fitted-normals.tsv", "fitted-normals-delaunay.tsv", "fitted-normals-delaunay-mesh.tsv"};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
         char p[160];
         snprintf(p, sizeof p, "%s/%s", dir, files[i]);
