@@ -1,7 +1,9 @@
 /* progress.c: progress lines and the progress bar of a study (see progress.h).
- * The time left is a cost model (progress.h): per estimator, a fixed start-up per
- * cell plus a per-vertex rate, fitted by least squares on the cells it has run;
- * the same for making the meshes.                                               */
+ * The time left is a cost model (progress.h): per spec a fixed start-up per cell
+ * plus a per-vertex rate, a prior (the table below) replaced by the measurements
+ * as vertices accumulate; the same for making the meshes.  HARNESS_PROGRESS_TRACE
+ * = FILE writes one line per mesh and per cell (vertices, seconds, elapsed, the
+ * model's time left), the record the test group eta replays.                    */
 #include "progress.h"
 
 #include "hx.h"
@@ -10,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
+#include <time.h>
 #include <unistd.h>
 
 int progress_auto(int quiet, FILE *fp)
@@ -58,53 +61,61 @@ static double fraction(const progress *p)
 
 /* ---- the cost model (progress.h) ---------------------------------------------- */
 
-static void fit_add(progress_fit *f, double v, double t)
+/* CPU seconds of the process (all threads). */
+static double cpu_now(void)
 {
-    if (f->n == 0.0 || v < f->vmin)
-        f->vmin = v;
-    if (f->n == 0.0 || v > f->vmax)
-        f->vmax = v;
-    if (f->n == 0.0 || t < f->tmin)
-        f->tmin = t;
-    f->n += 1.0;
-    f->sv += v;
-    f->st += t;
-    f->svv += v * v;
-    f->svt += v * t;
+    struct timespec ts;
+    if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) != 0)
+        return 0.0;
+    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
 }
 
-/* The least-squares line t = a + b v of f when f has two sizes (vmax > 1.01 vmin)
- * and the line is physical (a >= 0, b > 0); 0 otherwise.                        */
-static int fit_line(const progress_fit *f, double *a, double *b)
+/* The prior rates b0: each registered estimator's compute time per vertex, one
+ * thread (the process's CPU time of compute: robust on a loaded machine; cells run
+ * with all threads, but on this shared machine they were not faster), median of 5
+ * runs on the perturbed exp graph of 200 596 vertices, in ns, measured by
+ *     bin/bench --sizes 200000 --repeats 5 --no-samplers
+ * on this 2-core machine (AMD EPYC) on 2026-12-18.  PROGRESS_PER_QUANTITY and
+ * PROGRESS_MESH_RATE come from a recorded run of experiments/normals.exp
+ * (results/reference/progress/normals.trace; CPU seconds of a cell less the
+ * table's time, median over its five normal estimators at the two largest
+ * sizes: 0.6 us per vertex for its one quantity; a mesh's CPU seconds, 1.25 and
+ * 1.45 us per vertex at the largest size), a study the test group eta does not
+ * replay.  An estimator missing here gets the table's median; a faster or
+ * slower processor scales every rate, which the measurements correct as the
+ * vertices accumulate (a busier machine is the share, progress.h).              */
+static const struct {
+    const char *name;
+    double ns;
+} prior_ns[] = {
+    {"angle_defect_barycentric", 139}, {"angle_defect_mixed", 64}, {"angle_defect_voronoi", 69},
+    {"bsw", 3504},                     {"cotan_mixed", 60},        {"cotan_voronoi", 56},
+    {"euler_fit", 1469},               {"gi_cubic", 394},          {"iccm", 221},
+    {"jet", 772},                      {"jet2", 488},              {"jet3", 761},
+    {"normal_angle", 180},             {"normal_area", 15},        {"normal_max", 42},
+    {"normal_meancurv", 134},          {"normal_uniform", 59},     {"quadric", 307},
+    {"rusinkiewicz", 266},             {"stable_gauss", 3011},     {"stable_mean", 1634},
+    {"stable_tensor", 3036},           {"tangent", 35},            {"tangent_beta", 233},
+    {"tangent_gauss", 366},            {"tangent_gauss_beta", 357}, {"taubin", 110},
+    {"taubin_quad", 408},              {"taubin_quad_beta", 400},  {"uniform", 11},
+};
+enum { NPRIOR = sizeof prior_ns / sizeof prior_ns[0] };
+#define PRIOR_MEDIAN_NS 266.0 /* the median of prior_ns */
+
+static double prior_of(const estimator *e)
 {
-    if (f->n < 2.0 || !(f->vmax > 1.01 * f->vmin))
-        return 0;
-    double d = f->n * f->svv - f->sv * f->sv;
-    if (!(d > 0.0))
-        return 0;
-    double bb = (f->n * f->svt - f->sv * f->st) / d, aa = (f->st - bb * f->sv) / f->n;
-    if (!(bb > 0.0) || !(aa >= 0.0))
-        return 0;
-    *a = aa;
-    *b = bb;
-    return 1;
+    for (int i = 0; e && i < NPRIOR; i++)
+        if (strcmp(prior_ns[i].name, e->name) == 0)
+            return prior_ns[i].ns * 1e-9;
+    return PRIOR_MEDIAN_NS * 1e-9;
 }
 
-/* a and b of f: its own line, else the start-up a0 (clamped below its shortest
- * time, when have_a0) or half its shortest time, and b the rest per vertex.     */
-static void fit_cost(const progress_fit *f, int have_a0, double a0, double *a, double *b)
+double progress_prior_rate(const est_spec *s, int nq)
 {
-    if (fit_line(f, a, b))
-        return;
-    double aa = have_a0 ? fmin(a0, 0.9 * f->tmin) : 0.5 * f->tmin;
-    *a = aa;
-    *b = f->sv > 0.0 ? fmax(0.0, f->st - f->n * aa) / f->sv : 0.0;
-}
-
-static int cmp_dbl(const void *x, const void *y)
-{
-    double u = *(const double *) x, w = *(const double *) y;
-    return (u > w) - (u < w);
+    double r = prior_of(s ? s->e : NULL);
+    if (s && s->normal)
+        r += prior_of(s->normal);
+    return r + nq * PROGRESS_PER_QUANTITY;
 }
 
 void progress_model_init(progress *p, int nsel, int nmesh, double vmesh)
@@ -113,60 +124,81 @@ void progress_model_init(progress *p, int nsel, int nmesh, double vmesh)
     p->nmesh = nmesh;
     p->vmesh = vmesh;
     p->total = vmesh * p->nsel;
+    p->prior_v = PROGRESS_PRIOR_V;
+    p->startup = PROGRESS_STARTUP;
+    p->mesh_rate = PROGRESS_MESH_RATE;
+    for (int k = 0; k < p->nsel; k++)
+        p->rate0[k] = progress_prior_rate(NULL, 1);
 }
 
-void progress_note_mesh(progress *p, double vertices, double planned, double secs)
+void progress_model_prior(progress *p, int k, double secs_per_vertex)
 {
+    if (k >= 0 && k < p->nsel)
+        p->rate0[k] = secs_per_vertex;
+}
+
+void progress_note_mesh(progress *p, double vertices, double planned, double secs, double cpu)
+{
+    p->wall_seen += secs;
+    p->cpu_seen += cpu;
     double dv = vertices - planned;
     p->total += dv * p->nsel;
     p->vmesh += dv;
     p->vbuilt += vertices;
     p->nbuilt++;
-    fit_add(&p->make, vertices, secs);
+    p->tmake += cpu;
+    p->nmake += 1.0;
 }
 
-void progress_note_cell(progress *p, int k, double vertices, double secs)
+void progress_note_cell(progress *p, int k, double vertices, double secs, double cpu)
 {
+    p->wall_seen += secs;
+    p->cpu_seen += cpu;
     p->done += vertices;
     if (k < 0 || k >= p->nsel)
         return;
     p->vdone[k] += vertices;
     p->ndone[k]++;
-    fit_add(&p->cell[k], vertices, secs);
+    p->twork[k] += fmax(0.0, cpu - p->startup);
+}
+
+/* Prior weight w (vertices) and rate r0 blended with measured work t over v
+ * vertices; without a prior (w = 0) and without data, NaN.                      */
+static double blend(double w, double r0, double t, double v)
+{
+    return w + v > 0.0 ? (r0 * w + t) / (w + v) : (double) NAN;
 }
 
 double progress_model_left(const progress *p)
 {
-    /* The start-up shared by estimators that cannot fit their own: the median
-     * intercept of those that can.                                              */
-    double ints[RUN_MAX], a, b;
-    int ni = 0, nr = 0;
+    int any = 0;
     for (int k = 0; k < p->nsel; k++)
-        if (fit_line(&p->cell[k], &a, &b))
-            ints[ni++] = a;
-    qsort(ints, (size_t) ni, sizeof *ints, cmp_dbl);
-    double a0 = ni ? (ni % 2 ? ints[ni / 2] : 0.5 * (ints[ni / 2 - 1] + ints[ni / 2])) : 0.0;
-    double ak[RUN_MAX], bk[RUN_MAX], asum = 0.0, bsum = 0.0;
-    for (int k = 0; k < p->nsel; k++)
-        if (p->cell[k].n > 0.0) {
-            fit_cost(&p->cell[k], ni > 0, a0, &ak[k], &bk[k]);
-            asum += ak[k];
-            bsum += bk[k];
-            nr++;
-        }
-    if (nr == 0)
+        any |= p->ndone[k] > 0;
+    if (!any)   /* nothing to scale the work by yet: "--" */
         return (double) NAN;
     double left = 0.0;
     for (int k = 0; k < p->nsel; k++) {
-        int run = p->cell[k].n > 0.0;
-        double cells = fmax(0.0, (double) (p->nmesh - p->ndone[k]));
-        left += (run ? ak[k] : asum / nr) * cells + (run ? bk[k] : bsum / nr) * fmax(0.0, p->vmesh - p->vdone[k]);
+        double b = blend(p->prior_v, p->rate0[k], p->twork[k], p->vdone[k]);
+        if (!isfinite(b)) /* no prior and not run yet: the mean rate of those that ran */
+            b = 0.0;
+        left += p->startup * fmax(0.0, (double) (p->nmesh - p->ndone[k])) + b * fmax(0.0, p->vmesh - p->vdone[k]);
     }
-    if (p->make.n > 0.0) {
-        fit_cost(&p->make, 0, 0.0, &a, &b);
-        left += a * fmax(0.0, (double) (p->nmesh - p->nbuilt)) + b * fmax(0.0, p->vmesh - p->vbuilt);
+    if (p->prior_v == 0.0) {  /* without a prior, a spec not run yet costs the others' mean */
+        double tw = 0.0, vw = 0.0;
+        for (int k = 0; k < p->nsel; k++) {
+            tw += p->twork[k];
+            vw += p->vdone[k];
+        }
+        for (int k = 0; k < p->nsel; k++)
+            if (p->ndone[k] == 0 && vw > 0.0)
+                left += tw / vw * fmax(0.0, p->vmesh - p->vdone[k]);
     }
-    return left;
+    double m = blend(p->prior_v, p->mesh_rate, p->tmake, p->vbuilt);
+    if (isfinite(m))
+        left += m * fmax(0.0, p->vmesh - p->vbuilt);
+    /* CPU seconds of work to wall seconds: the cores the run has had so far. */
+    double share = p->wall_seen > 0.0 && p->cpu_seen > 0.0 ? p->cpu_seen / p->wall_seen : 1.0;
+    return left / share;
 }
 
 /* Seconds left now: the model, less what the running cell has already spent. */
@@ -194,8 +226,14 @@ static void on_mesh(void *ctx, const run_event *ev)
     /* Replace this mesh's planned vertex count by the real one; the mesh took the
      * time since the last cell (or the start).                                   */
     double now = hx_now();
-    progress_note_mesh(p, (double) ev->vertices, progress_vertices(x, ev->sfi, ev->mi, ev->si), now - p->tmark);
+    double cpu = cpu_now();
+    double planned = progress_vertices(x, ev->sfi, ev->mi, ev->si);
+    progress_note_mesh(p, (double) ev->vertices, planned, now - p->tmark, cpu - p->cmark);
+    if (p->trace)
+        fprintf(p->trace, "mesh %zu %.0f %.6f %.6f %.6f %.6f\n", ev->vertices, planned, now - p->tmark,
+                cpu - p->cmark, now - p->t0, progress_model_left(p));
     p->tmark = now;
+    p->cmark = cpu;
     if (p->mode == PROGRESS_LINES) {
         char st[64];
         fprintf(p->fp, "%s: %s rho %g h = %g (%s, %zu vertices), seed %lu  [mesh %d/%d, %s]\n",
@@ -269,10 +307,14 @@ static void on_cell(void *ctx, const run_event *ev, int done)
     }
     /* The cell's time runs from the previous event, so that what happens between
      * cells (its normal source, scoring the previous cell) is charged too.       */
-    double now = hx_now();
-    progress_note_cell(p, ev->spec_index, (double) ev->vertices, now - p->tmark);
+    double now = hx_now(), cpu = cpu_now();
+    progress_note_cell(p, ev->spec_index, (double) ev->vertices, now - p->tmark, cpu - p->cmark);
+    if (p->trace)
+        fprintf(p->trace, "cell %d %zu %.6f %.6f %.6f %.6f\n", ev->spec_index, ev->vertices, now - p->tmark,
+                cpu - p->cmark, now - p->t0, progress_model_left(p));
     p->tstart = 0.0;
     p->tmark = now;
+    p->cmark = cpu;
     /* The rows come next; when they go to the same terminal, give them a clean line. */
     if (p->mode == PROGRESS_BAR && isatty(STDOUT_FILENO))
         clear(p);
@@ -284,6 +326,7 @@ run_monitor progress_start(progress *p, int mode, FILE *fp, const run_exp *x, co
     p->mode = mode;
     p->fp = fp;
     p->t0 = p->tmark = hx_now();
+    p->cmark = cpu_now();
     int nsel = 0;
     for (int i = 0; i < x->nspec; i++)
         nsel += !only || strcmp(only, x->spec_text[i]) == 0 || strcmp(only, x->spec[i].label) == 0;
@@ -296,7 +339,25 @@ run_monitor progress_start(progress *p, int mode, FILE *fp, const run_exp *x, co
                 nmesh += per;
             }
     progress_model_init(p, nsel, nmesh, vmesh);
+    for (int i = 0, k = 0; i < x->nspec && k < p->nsel; i++)
+        if (!only || strcmp(only, x->spec_text[i]) == 0 || strcmp(only, x->spec[i].label) == 0) {
+            unsigned qs = run_kind_quantities(x->spec[i].e->kind);
+            if (x->quantities)
+                qs &= x->quantities;
+            int nq = 0;
+            for (int q = 0; q < Q_COUNT; q++)
+                nq += (qs >> q) & 1u;
+            progress_model_prior(p, k++, progress_prior_rate(&x->spec[i], nq));
+        }
     p->x = x;
+    const char *tr = getenv("HARNESS_PROGRESS_TRACE");
+    if (tr && *tr && mode != PROGRESS_NONE) {
+        p->trace = fopen(tr, "w");
+        if (p->trace)
+            fprintf(p->trace, "# progress trace of %s: study %s, %d estimators, %d meshes, %.0f planned vertices\n"
+                    "# mesh VERTICES PLANNED SECS CPU ELAPSED LEFT / cell K VERTICES SECS CPU ELAPSED LEFT\n",
+                    x->path, x->name, nsel, nmesh, vmesh);
+    }
     run_monitor mon = {NULL, NULL, NULL};
     if (mode != PROGRESS_NONE) {
         mon.mesh = on_mesh;
@@ -309,4 +370,7 @@ run_monitor progress_start(progress *p, int mode, FILE *fp, const run_exp *x, co
 void progress_finish(progress *p)
 {
     clear(p);
+    if (p->trace)
+        fclose(p->trace);
+    p->trace = NULL;
 }

@@ -2,19 +2,22 @@
  * the "did you mean" hint of an unknown estimator name (estimators/registry.c
  * est_lookup, group suggest).
  *
- * eta: a made-up study of 4 estimators x 5 sizes x 2 seeds whose cells cost
- * exactly a + b_k v seconds (a start-up a per cell, a rate b_k per estimator; the
- * sizes grow 4x, as halving h does) and whose meshes cost a_m + b_m v:
- *   - after the first mesh (every estimator run once, on the smallest mesh) the
- *     time left is within a factor of two of the truth, and so it is after the
- *     very first cell when the estimators cost alike (the start-up is 60% of
- *     every first cell: the old rule, the latest cell's time per vertex, charged
- *     it as per-vertex work and was 2.5x high; the model's prior, half of the
- *     first size's time is start-up, is within 2x for start-ups up to 75%);
- *   - once every estimator has run on two sizes the model has the exact line, so
- *     the time left is the truth to round-off;
- *   - an estimator that has not run yet is charged the others' mean cost, and the
- *     time left is never negative and reaches 0 at the end.
+ * eta:
+ *   - replays: recorded runs of experiments/fig4-top.exp and
+ *     tensor-convergence.exp (results/reference/progress/STUDY.trace, written by
+ *     HARNESS_PROGRESS_TRACE: every mesh and cell with its vertices and seconds)
+ *     go through the model, started from the study as "harness run" starts it
+ *     (progress_start: planned vertices and each spec's prior); after the first,
+ *     second and third cell the time left is within a factor of two of the true
+ *     remaining time of the recording, and without the prior (prior_v = 0, the
+ *     data alone) it is not, after the first cell;
+ *   - the model's arithmetic on a made-up study: before the first cell the time
+ *     left is NaN (the bar shows "--"); after cells that cost
+ *     exactly a + b v CPU seconds each spec's rate is (b0 V0 + b v) / (V0 + v),
+ *     and with half a core (wall = 2 CPU) the time left is twice the work left,
+ *     to round-off;
+ *     a planned vertex count is replaced by the real one; the time left is never
+ *     negative and 0 at the end.
  * suggest: Levenshtein distance up to a third of the name (at least 2 edits):
  * "tangnet" suggests tangent, "cotan_mixd" and "cotan_muxod" cotan_mixed,
  * "stable_man" stable_mean, "cotan_mqqqq" (4 edits) nothing,
@@ -26,93 +29,178 @@
 #include "hx.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
-enum { NE = 4, NS = 5, NSEED = 2 };
+/* ---- replays of recorded runs ------------------------------------------------------ */
 
-static const double rate[NE] = {2e-7, 1e-6, 5e-6, 3e-6}; /* b_k, seconds per vertex */
-/* Start-ups 1.5x the work on the first mesh: 60% of the first cells' time. */
-#define STARTUP(b) (1.5 * (b) * 768.0)
-static const double make_b = 4e-6, make_a = STARTUP(4e-6); /* mesh making */
+enum { MAXEV = 4096 };
 
-static double verts(int si) { return 768.0 * pow(4.0, si); }
-static double cell_cost(int k, int si) { return STARTUP(rate[k]) + rate[k] * verts(si); }
+typedef struct {
+    char kind;       /* 'm' mesh, 'c' cell */
+    int k;           /* cell: the spec */
+    double v, planned, secs, cpu, elapsed;
+} event;
 
-/* The true seconds left after the first done_cells cells (and the meshes they need). */
-static double truth_left(int done_cells)
+static int read_trace(const char *path, event *ev, int *n, int *nsel, int *nmesh, double *vplan)
 {
-    double left = 0.0;
-    int c = 0;
-    for (int si = 0; si < NS; si++)
-        for (int sd = 0; sd < NSEED; sd++) {
-            if (c >= done_cells)
-                left += make_a + make_b * verts(si);
-            for (int k = 0; k < NE; k++, c++)
-                if (c >= done_cells)
-                    left += cell_cost(k, si);
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return 0;
+    char line[512];
+    *n = 0;
+    *nsel = *nmesh = 0;
+    *vplan = 0;
+    while (fgets(line, sizeof line, fp) && *n < MAXEV) {
+        event e = {0};
+        const char *h = strstr(line, "# progress trace of ");
+        if (h) {
+            const char *c = strchr(h, ',');
+            if (c)
+                sscanf(c, ", %d estimators, %d meshes, %lf planned", nsel, nmesh, vplan);
+        } else if (sscanf(line, "mesh %lf %lf %lf %lf %lf", &e.v, &e.planned, &e.secs, &e.cpu, &e.elapsed) == 5) {
+            e.kind = 'm';
+            ev[(*n)++] = e;
+        } else if (sscanf(line, "cell %d %lf %lf %lf %lf", &e.k, &e.v, &e.secs, &e.cpu, &e.elapsed) == 5) {
+            e.kind = 'c';
+            ev[(*n)++] = e;
         }
-    return left;
+    }
+    fclose(fp);
+    return *n > 0 && *nsel > 0;
 }
 
-static void test_model(void)
+/* The ratios predicted / true after cells 1, 2, 3 into r[3] (prior weight pw;
+ * < 0: the default).  0 when the trace or the study cannot be read.            */
+static double range_lo, range_hi; /* predicted / true over the whole replay (> 0.5 s left) */
+
+static int replay(const char *study, double pw, double *r)
+{
+    static event ev[MAXEV];
+    char tp[256], ep[256];
+    snprintf(tp, sizeof tp, "results/reference/progress/%s.trace", study);
+    snprintf(ep, sizeof ep, "experiments/%s.exp", study);
+    int n, nsel, nmesh;
+    double vplan;
+    static run_exp x;
+    if (!read_trace(tp, ev, &n, &nsel, &nmesh, &vplan) || run_parse(ep, &x) != HX_OK)
+        return 0;
+    progress p;
+    progress_start(&p, PROGRESS_NONE, stderr, &x, NULL);
+    /* The recording is of this study as it stands (else: record it again). */
+    CHECK(p.nsel == nsel && p.nmesh == nmesh);
+    CHECK_CLOSE(p.vmesh, vplan, 1e-9);
+    if (pw >= 0)
+        p.prior_v = pw;
+    double end = ev[n - 1].elapsed;
+    int cells = 0;
+    range_lo = HUGE_VAL;
+    range_hi = 0;
+    for (int i = 0; i < n; i++) {
+        if (ev[i].kind == 'm') {
+            progress_note_mesh(&p, ev[i].v, ev[i].planned, ev[i].secs, ev[i].cpu);
+            continue;
+        }
+        progress_note_cell(&p, ev[i].k, ev[i].v, ev[i].secs, ev[i].cpu);
+        double q = progress_model_left(&p) / (end - ev[i].elapsed);
+        if (cells < 3)
+            r[cells] = q;
+        cells++;
+        if (end - ev[i].elapsed > 0.5) {
+            range_lo = fmin(range_lo, q);
+            range_hi = fmax(range_hi, q);
+        }
+    }
+    return cells >= 3;
+}
+
+static void test_replays(void)
+{
+    const char *studies[] = {"fig4-top", "tensor-convergence"};
+    for (int s = 0; s < 2; s++) {
+        double r[3] = {0, 0, 0}, r0[3] = {0, 0, 0};
+        CHECK(replay(studies[s], -1.0, r));
+        double lo = range_lo, hi = range_hi;
+        for (int c = 0; c < 3; c++) {
+            if (!(r[c] <= 2.0 && r[c] >= 0.5))
+                fprintf(stderr, "  %s: after cell %d predicted / true = %.3g\n", studies[s], c + 1, r[c]);
+            CHECK_LE(r[c], 2.0);
+            CHECK_LE(0.5, r[c]);
+        }
+        /* The data alone (no prior): the first cells' start-up read as per-vertex
+         * cost, far beyond a factor of two. */
+        CHECK(replay(studies[s], 0.0, r0));
+        CHECK(r0[0] > 2.0 || r0[0] < 0.5);
+        if (getenv("HARNESS_ETA_SHOW")) /* the figures of the report */
+            printf("  %s: predicted / true after cells 1 2 3: %.3f %.3f %.3f (whole run, > 0.5 s left: %.3f to "
+                   "%.3f); without the prior: %.3f %.3f %.3f\n",
+                   studies[s], r[0], r[1], r[2], lo, hi, r0[0], r0[1], r0[2]);
+    }
+}
+
+/* ---- the arithmetic ------------------------------------------------------------------ */
+
+enum { NE = 3, NMESH = 4 };
+
+static void test_arithmetic(void)
 {
     progress p;
     memset(&p, 0, sizeof p);
-    double vall = 0.0;
-    for (int si = 0; si < NS; si++)
-        vall += NSEED * verts(si);
-    /* The first mesh planned 10 vertices short: the real count replaces it. */
-    progress_model_init(&p, NE, NS * NSEED, vall - 10.0);
+    const double v[NMESH] = {1000, 4000, 16000, 64000};
+    double vall = 0;
+    for (int i = 0; i < NMESH; i++)
+        vall += v[i];
+    const double b0[NE] = {1e-7, 2e-6, 5e-7}, b[NE] = {3e-7, 1e-6, 5e-7};
+    progress_model_init(&p, NE, NMESH, vall + 10.0); /* the first mesh planned 10 vertices long */
+    for (int k = 0; k < NE; k++)
+        progress_model_prior(&p, k, b0[k]);
     CHECK(isnan(progress_model_left(&p)));
-    int c = 0, exact_from = 2 * NSEED * NE; /* every estimator has 2 sizes */
-    double worst_exact = 0.0;
-    for (int si = 0; si < NS; si++)
-        for (int sd = 0; sd < NSEED; sd++) {
-            progress_note_mesh(&p, verts(si), verts(si) - (c == 0 ? 10.0 : 0.0), make_a + make_b * verts(si));
-            for (int k = 0; k < NE; k++) {
-                progress_note_cell(&p, k, verts(si), cell_cost(k, si));
-                c++;
-                double got = progress_model_left(&p), want = truth_left(c);
-                CHECK(got >= 0.0);
-                if (c == NE) {
-                    /* The first mesh done, every estimator seen once: within 2x. */
-                    CHECK_LE(got / want, 2.0);
-                    CHECK_LE(want / got, 2.0);
-                }
-                if (c >= exact_from && want > 0.0)
-                    worst_exact = fmax(worst_exact, fabs(got - want) / want);
+    progress_note_mesh(&p, v[0], v[0] + 10.0, 0.0, 0.0);
+    CHECK_CLOSE(p.vmesh, vall, 1e-9);
+    CHECK(isnan(progress_model_left(&p))); /* no cell yet: "--" */
+    double want = 0, vdone = 0;
+    for (int i = 0; i < NMESH; i++) {
+        if (i > 0)
+            progress_note_mesh(&p, v[i], v[i], 0.0, 0.0);
+        vdone += v[i];
+        for (int k = 0; k < NE; k++) {
+            /* CPU seconds a + b v on a machine shared with one other job: half a
+             * core, so twice the wall time */
+            double c = p.startup + b[k] * v[i];
+            progress_note_cell(&p, k, v[i], 2.0 * c, c);
+            CHECK(progress_model_left(&p) >= 0.0);
+            if (i == 0 && k == 0) {
+                /* one cell: specs 1 and 2 are charged their priors exactly */
+                double r0 = (b0[0] * p.prior_v + b[0] * v[0]) / (p.prior_v + v[0]);
+                double w = p.startup * (NMESH - 1) + r0 * (vall - v[0]);
+                for (int j = 1; j < NE; j++)
+                    w += p.startup * NMESH + b0[j] * vall;
+                w += p.mesh_rate * p.prior_v / (p.prior_v + v[0]) * (vall - v[0]);
+                CHECK_CLOSE(progress_model_left(&p), 2.0 * w, 1e-12);
             }
         }
-    CHECK_LE(worst_exact, 1e-9);
-    CHECK_CLOSE(progress_model_left(&p), 0.0, 1e-12);
-    CHECK_CLOSE(p.vmesh, vall, 1e-12);
-}
-
-/* After the very first cell, when the estimators cost alike (nothing can know
- * that an estimator not yet run is dearer): within 2x.                        */
-static void test_first_cell(void)
-{
-    progress p;
-    memset(&p, 0, sizeof p);
-    double vall = 0.0, b = 2e-6, truth = 0.0;
-    for (int si = 0; si < NS; si++)
-        for (int sd = 0; sd < NSEED; sd++) {
-            vall += verts(si);
-            truth += make_a + make_b * verts(si) + NE * (STARTUP(b) + b * verts(si));
+        want = 0;
+        for (int k = 0; k < NE; k++) {
+            double rk = (b0[k] * p.prior_v + b[k] * vdone) / (p.prior_v + vdone);
+            want += p.startup * (NMESH - i - 1) + rk * (vall - vdone);
         }
-    progress_model_init(&p, NE, NS * NSEED, vall);
-    progress_note_mesh(&p, verts(0), verts(0), make_a + make_b * verts(0));
-    progress_note_cell(&p, 0, verts(0), STARTUP(b) + b * verts(0));
-    double want = truth - (make_a + make_b * verts(0)) - (STARTUP(b) + b * verts(0));
-    double got = progress_model_left(&p);
-    CHECK_LE(got / want, 2.0);
-    CHECK_LE(want / got, 2.0);
+        want += p.mesh_rate * p.prior_v / (p.prior_v + vdone) * (vall - vdone);
+        want *= 2.0; /* the share: half a core */
+        CHECK_CLOSE(progress_model_left(&p), want, 1e-12);
+    }
+    CHECK_CLOSE(progress_model_left(&p), 0.0, 1e-15);
+    /* A spec given no prior rate gets the table's median plus one quantity. */
+    CHECK_CLOSE(progress_prior_rate(NULL, 1), 266e-9 + PROGRESS_PER_QUANTITY, 1e-12);
+    est_spec sp;
+    CHECK(est_spec_parse("tangent@normal_max", "exact", &sp) == HX_OK);
+    CHECK_CLOSE(progress_prior_rate(&sp, 2), (35 + 42) * 1e-9 + 2 * PROGRESS_PER_QUANTITY, 1e-12);
 }
 
 void test_eta(void)
 {
-    test_model();
-    test_first_cell();
+    test_replays();
+    test_arithmetic();
 }
 
 /* The message of est_lookup(name, kind) contains want (NULL: no hint at all). */
