@@ -22,32 +22,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Run the estimator called name on m; returns its one output array (nv or nv by 3,
- * caller frees), prefilled with NaN, or NULL if the estimator is missing.         */
-static double *basic_run(const char *name, const mesh *m, const double *normals)
-{
-    const estimator *e = est_find(name);
-    if (!e) {
-        hxt_fail_msg(__FILE__, __LINE__, name);
-        return NULL;
-    }
-    size_t w = e->kind == EST_NORMAL ? 3 : 1;
-    double *a = malloc(w * m->nv * sizeof *a);
-    HX_ASSERT(a != NULL);
-    for (size_t i = 0; i < w * m->nv; i++)
-        a[i] = (double) NAN;
-    est_out o;
-    memset(&o, 0, sizeof o);
-    if (e->kind == EST_NORMAL)
-        o.n = a;
-    else if (e->kind == EST_MEAN)
-        o.H = a;
-    else
-        o.K = a;
-    CHECK(est_compute_default(e, m, e->needs_normal ? normals : NULL, &o) == HX_OK);
-    return a;
-}
-
 static const char *const normal_names[] = {"normal_uniform", "normal_area", "normal_angle",
                                            "normal_max", "normal_meancurv", NULL};
 
@@ -89,7 +63,7 @@ static void test_max_sphere(void)
 {
     mesh *m = basic_sphere(3, 1.7, 20240611UL);
     for (int k = 0; normal_names[k]; k++) {
-        double *n = basic_run(normal_names[k], m, NULL);
+        double *n = tu_run(normal_names[k], m, NULL, (double) NAN);
         if (!n)
             continue;
         double err = sphere_normal_error(m, n);
@@ -175,8 +149,8 @@ static void test_tangent_beta_exact(void)
     double gap[FAN_DEG], kappa[FAN_DEG];
     mesh *m = basic_fan(gap, kappa);
     double *n = tu_normals(m);
-    double *H = basic_run("tangent_beta", m, n);
-    double *K = basic_run("tangent_gauss_beta", m, n);
+    double *H = tu_run("tangent_beta", m, n, (double) NAN);
+    double *K = tu_run("tangent_gauss_beta", m, n, (double) NAN);
     double uniform = 0.0;
     for (int j = 0; j < FAN_DEG; j++)
         uniform += kappa[j] / FAN_DEG;
@@ -199,7 +173,7 @@ static void test_tangent_beta_exact(void)
  * (recomputed through harness/cotan.c).                                           */
 static double gauss_bonnet(const char *name, const mesh *m, int mixed)
 {
-    double *K = basic_run(name, m, NULL);
+    double *K = tu_run(name, m, NULL, (double) NAN);
     if (!K)
         return (double) NAN;
     double total = 0.0;
@@ -243,7 +217,7 @@ static void test_cotan_sphere(void)
     for (int irregular = 0; irregular < 2; irregular++) {
         mesh *m = irregular ? basic_sphere(3, r, 99UL) : tu_sphere(3, r);
         for (int k = 0; k < 2; k++) {
-            double *H = basic_run(names[k], m, NULL);
+            double *H = tu_run(names[k], m, NULL, (double) NAN);
             if (!H)
                 continue;
             double lo = INFINITY, worst = 0.0;
@@ -278,7 +252,7 @@ static void test_normals_graph(void)
     HX_ASSERT(surf_params(s, NULL, par) == HX_OK);
     HX_ASSERT(samp_grid_mesh(s, par, &o, &m, NULL) == HX_OK);
     for (int k = 0; normal_names[k]; k++) {
-        double *n = basic_run(normal_names[k], m, NULL);
+        double *n = tu_run(normal_names[k], m, NULL, (double) NAN);
         if (!n)
             continue;
         double min_dot = INFINITY, worst = 0.0;

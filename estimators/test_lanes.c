@@ -103,28 +103,6 @@ static vec3 ref_normal(int kind, const mesh *m, size_t i)
 
 /* ---- running the estimators ---- */
 
-static double *lanes_run(const char *name, const mesh *m, const double *normals)
-{
-    const estimator *e = est_find(name);
-    if (!e) {
-        hxt_fail_msg(__FILE__, __LINE__, name);
-        return NULL;
-    }
-    size_t w = e->kind == EST_NORMAL ? 3 : 1;
-    double *a = malloc(w * m->nv * sizeof *a);
-    HX_ASSERT(a != NULL);
-    for (size_t i = 0; i < w * m->nv; i++)
-        a[i] = 12345.0; /* every slot must be written */
-    est_out o;
-    memset(&o, 0, sizeof o);
-    if (e->kind == EST_NORMAL)
-        o.n = a;
-    else
-        o.H = a;
-    CHECK(est_compute_default(e, m, e->needs_normal ? normals : NULL, &o) == HX_OK);
-    return a;
-}
-
 /* Pairs (2p, 2p + 1) where the lanes' step counts differ: valences of two interior
  * vertices, or face counts of two vertices with faces.                           */
 static long lanes_mixed_pairs(const mesh *m)
@@ -141,14 +119,14 @@ static size_t lanes_check_mesh(const mesh *m, const char *what)
     static const char *const names[] = {"normal_area", "normal_max", "normal_uniform", "normal_angle"};
     static const int kinds[] = {REF_AREA, REF_MAX, REF_UNIFORM, REF_ANGLE};
     /* Normal field for tangent: Max's normals (any unit field would do). */
-    double *n = lanes_run("normal_max", m, NULL);
+    double *n = tu_run("normal_max", m, NULL, 12345.0);
     if (!n)
         return 0;
     for (size_t i = 0; i < m->nv; i++)
         if (!isfinite(n[3 * i]))
             n[3 * i] = 0.0, n[3 * i + 1] = 0.0, n[3 * i + 2] = 1.0;
     long bad = 0, finite = 0;
-    double *H = lanes_run("tangent", m, n);
+    double *H = tu_run("tangent", m, n, 12345.0);
     for (size_t i = 0; H && i < m->nv; i++) {
         double want = ref_tangent(m, i, n);
         bad += !lanes_same(H[i], want);
@@ -161,7 +139,7 @@ static size_t lanes_check_mesh(const mesh *m, const char *what)
     CHECK(finite > 0);
     free(H);
     for (int k = 0; k < 4; k++) {
-        double *e = lanes_run(names[k], m, NULL);
+        double *e = tu_run(names[k], m, NULL, 12345.0);
         bad = 0;
         for (size_t i = 0; e && i < m->nv; i++) {
             vec3 want = ref_normal(kinds[k], m, i);

@@ -21,6 +21,7 @@
 #include "mesh_fmt.h"
 #include "meshio.h"
 #include "out.h"
+#include "test_util.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -42,14 +43,6 @@ static const char *fpath(char *buf, const char *name)
 {
     snprintf(buf, 256, "%s/%s", fdir, name);
     return buf;
-}
-
-static void put_bytes(const char *path, const void *data, size_t n)
-{
-    FILE *fp = fopen(path, "wb");
-    HX_ASSERT(fp);
-    HX_ASSERT(fwrite(data, 1, n, fp) == n);
-    HX_ASSERT(fclose(fp) == 0);
 }
 
 static size_t get_bytes(const char *path, char *buf, size_t cap)
@@ -238,10 +231,10 @@ static void write_inputs(void)
              "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
              "0 0 0 2 1 2 0.5\n1 0 0 0 1.5\n0 1 0 1 3 2.5\n0 0 1 0 3.5\n0 1\n2 3\n"
              "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
-    put_bytes(fpath(p, "tet_asc.ply"), text, strlen(text));
+    tu_put_file(fpath(p, "tet_asc.ply"), text, strlen(text));
     snprintf(text, sizeof text, "OFF # a comment\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
              "3 0 2 1\n3 0 1 3 1 1 1\n3 0 3 2\n3 1 2 3\n");
-    put_bytes(fpath(p, "tet.off"), text, strlen(text));
+    tu_put_file(fpath(p, "tet.off"), text, strlen(text));
     unsigned char b[512], *q = b;
     memcpy(q, "OFF BINARY\n", 11);
     q += 11;
@@ -256,7 +249,7 @@ static void write_inputs(void)
         if (t == 2)
             q = be_f32(q, 0.25f);
     }
-    put_bytes(fpath(p, "tet_bin.off"), b, (size_t) (q - b));
+    tu_put_file(fpath(p, "tet_bin.off"), b, (size_t) (q - b));
     /* OBJ: continued lines, and a comment longer than the 64 KiB read window. */
     static char obj[80000];
     snprintf(obj, sizeof obj, "# ");
@@ -264,7 +257,7 @@ static void write_inputs(void)
     snprintf(obj + 70002, sizeof obj - 70002,
              "\nv 0 0 \\\n0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\n"
              "f 1 3 \\\n  2\nf 1/1 2/2 4/4\nf 1//1 4//1 3//1\nf -3 -2 \\\n\\\n-1\n");
-    put_bytes(fpath(p, "tet.obj"), obj, strlen(obj));
+    tu_put_file(fpath(p, "tet.obj"), obj, strlen(obj));
 }
 
 static void test_readers(void)
@@ -341,8 +334,8 @@ static const char old_a[] = "previous a\n", old_b[] = "previous b\n";
 static int write_setup(void *p)
 {
     write_arg *w = p;
-    put_bytes(w->a, old_a, sizeof old_a - 1);
-    put_bytes(w->b, old_b, sizeof old_b - 1);
+    tu_put_file(w->a, old_a, sizeof old_a - 1);
+    tu_put_file(w->b, old_b, sizeof old_b - 1);
     return HX_OK;
 }
 
@@ -702,7 +695,7 @@ static void test_edges(void)
     char p[256];
     int quiet = hx_set_quiet(1);
     for (size_t k = 0; k < sizeof edges / sizeof edges[0]; k++) {
-        put_bytes(fpath(p, edges[k].name), edges[k].text, strlen(edges[k].text));
+        tu_put_file(fpath(p, edges[k].name), edges[k].text, strlen(edges[k].text));
         check_edge(p, edges[k].want);
     }
     /* Duplicate property names: the first wins; inf and infinity are values. */
@@ -728,7 +721,7 @@ static void test_edges(void)
                {"nulc.obj", S(OBJ3 "f 1 2 \\\n3\0\n")}};
 #undef S
     for (size_t k = 0; k < sizeof nul / sizeof nul[0]; k++) {
-        put_bytes(fpath(p, nul[k].name), nul[k].text, nul[k].len);
+        tu_put_file(fpath(p, nul[k].name), nul[k].text, nul[k].len);
         check_edge(p, "not a text file");
     }
     /* Binary PLY: the checks without line numbers. */
@@ -748,20 +741,20 @@ static void test_edges(void)
         for (int t = 0; t < 4; t++)
             q = t == bin[k].face ? face_rec(q, bin[k].cnt, bin[k].v0, bin[k].v1, bin[k].v2)
                                  : face_rec(q, quad[t][0], quad[t][1], quad[t][2], quad[t][3]);
-        put_bytes(fpath(p, bin[k].name), b, bin_ply(b, "float", f, (size_t) (q - f), 4));
+        tu_put_file(fpath(p, bin[k].name), b, bin_ply(b, "float", f, (size_t) (q - f), 4));
         check_edge(p, bin[k].want);
     }
     q = f;
     for (int t = 0; t < 4; t++)
         q = face_rec(q, quad[t][0], quad[t][1], quad[t][2], quad[t][3]);
     size_t n = bin_ply(b, "double", f, (size_t) (q - f), 4);
-    put_bytes(fpath(p, "bnan.ply"), b, n);
+    tu_put_file(fpath(p, "bnan.ply"), b, n);
     check_edge(p, "vertex 1 has a non-finite coordinate");
     n = bin_ply(b, "float", f, (size_t) (q - f), 4);
     b[n] = 7;
-    put_bytes(fpath(p, "btrail.ply"), b, n + 1);
+    tu_put_file(fpath(p, "btrail.ply"), b, n + 1);
     check_edge(p, "unexpected data after the last element");
-    put_bytes(fpath(p, "bgood.ply"), b, n);
+    tu_put_file(fpath(p, "bgood.ply"), b, n);
     check_edge(p, NULL);
     /* Binary OFF: bad counts, a NaN, colour counts, a truncated face count. */
     static const struct {
@@ -791,7 +784,7 @@ static void test_edges(void)
         q = be32(q, 1), q = be32(q, 2), q = be32(q, (uint32_t) boff[k].ncol);
         for (int c = 0; c < boff[k].ncol; c++)
             q = be_f32(q, 0.5f);
-        put_bytes(fpath(p, boff[k].name), b, (size_t) (q - b) - boff[k].cut);
+        tu_put_file(fpath(p, boff[k].name), b, (size_t) (q - b) - boff[k].cut);
         check_edge(p, boff[k].want);
     }
     /* Lines: one longer than 1 MiB; continued lines longer than 1 MiB together; a
@@ -800,11 +793,11 @@ static void test_edges(void)
     size_t L = (size_t) 1 << 20;
     memset(big, ' ', sizeof big);
     memcpy(big, "v", 1);
-    put_bytes(fpath(p, "longline.obj"), big, L + 10);
+    tu_put_file(fpath(p, "longline.obj"), big, L + 10);
     check_edge(p, "line longer than 1048576 bytes");
     memcpy(big + 600000, "\\\n", 2);
     memcpy(big + 1200000, "\n", 1);
-    put_bytes(fpath(p, "longjoin.obj"), big, 1200001);
+    tu_put_file(fpath(p, "longjoin.obj"), big, 1200001);
     check_edge(p, "continued line longer than 1048576 bytes");
     n = (size_t) sprintf(big, PLYA);
     for (int k = 0; k < 17; k++) {
@@ -813,15 +806,15 @@ static void test_edges(void)
         n += L - 92;
         big[n++] = '\n';
     }
-    put_bytes(fpath(p, "longhead.ply"), big, n);
+    tu_put_file(fpath(p, "longhead.ply"), big, n);
     check_edge(p, "no end_header in the first 16777216 bytes");
     n = (size_t) sprintf(big, PLYA VXYZ FACE "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 ");
     memset(big + n, ' ', L + 10);
-    put_bytes(fpath(p, "longdata.ply"), big, n + L + 10);
+    tu_put_file(fpath(p, "longdata.ply"), big, n + L + 10);
     check_edge(p, "line longer than");
     n = (size_t) sprintf(big, PLYA VXYZ FACE "end_header\n" TRI "3 0 1 2\n");
     memset(big + n, ' ', L + 10);
-    put_bytes(fpath(p, "longtail.ply"), big, n + L + 10);
+    tu_put_file(fpath(p, "longtail.ply"), big, n + L + 10);
     check_edge(p, "line longer than");
     hx_set_quiet(quiet);
 }
@@ -833,7 +826,7 @@ static void check_stream(const char *name, const char *text, size_t len, const c
 {
     char src[256], p[256], fname[64];
     snprintf(fname, sizeof fname, "src-%s", name);
-    put_bytes(fpath(src, fname), text, len);
+    tu_put_file(fpath(src, fname), text, len);
     fpath(p, name);
     remove(p);
     HX_ASSERT(mkfifo(p, 0600) == 0);
@@ -875,7 +868,7 @@ static void test_streams(void)
     /* The limit below the read window: a small file is read whole. */
     char p[256];
     snprintf(text, sizeof text, OBJ3 "f 1 2 3\n");
-    put_bytes(fpath(p, "small.obj"), text, strlen(text));
+    tu_put_file(fpath(p, "small.obj"), text, strlen(text));
     setenv("HX_MESH_MAX_BYTES", "1000", 1);
     check_edge(p, NULL);
     unsetenv("HX_MESH_MAX_BYTES");

@@ -39,15 +39,7 @@ static const char *tpath(char *buf, const char *name)
     return buf;
 }
 
-static void put_file(const char *path, const void *data, size_t n)
-{
-    FILE *fp = fopen(path, "wb");
-    HX_ASSERT(fp);
-    HX_ASSERT(fwrite(data, 1, n, fp) == n);
-    HX_ASSERT(fclose(fp) == 0);
-}
-
-static void put_text(const char *path, const char *text) { put_file(path, text, strlen(text)); }
+static void put_text(const char *path, const char *text) { tu_put_file(path, text, strlen(text)); }
 
 static int exists(const char *path) { return access(path, F_OK) == 0; }
 
@@ -226,7 +218,7 @@ static void test_handmade(void)
             q = be(q, (uint64_t) tet_f[3 * t + c], 4);
     }
     tpath(p, "tet_be.ply");
-    put_file(p, buf, (size_t) (q - buf));
+    tu_put_file(p, buf, (size_t) (q - buf));
     mesh *m = NULL;
     const char *names[2] = {"w", "tag"};
     double *vals[2];
@@ -295,11 +287,11 @@ static void test_bad_files(void)
         size_t n = fread(buf, 1, sizeof buf, fp);
         fclose(fp);
         HX_ASSERT(n > 100 && n < sizeof buf);
-        put_file(tpath(p, "trunc.ply"), buf, n - 5);
+        tu_put_file(tpath(p, "trunc.ply"), buf, n - 5);
         /* Cut inside the header as well. */
-        put_file(tpath(p, "trunc_head.ply"), buf, 40);
+        tu_put_file(tpath(p, "trunc_head.ply"), buf, 40);
     }
-    put_file(tpath(p, "empty.obj"), "", 0);
+    tu_put_file(tpath(p, "empty.obj"), "", 0);
     static const char tri3[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\n";
     char nonman[256], orient[256], objrange[256];
     snprintf(nonman, sizeof nonman, "%sf 1 2 3\nf 2 1 4\nf 1 2 5\n", tri3);
@@ -950,7 +942,6 @@ static void test_eval_weld(void)
     mesh_free(ball);
 }
 
-
 /* ---- hostile files: bounded reads, num.h numbers, limits that rejected valid files */
 
 static int read_ok(const char *path)
@@ -1021,12 +1012,12 @@ static void test_hostile_files(void)
             for (int c = 0; t == 1 && c < 3; c++)
                 w = be_f32(w, 0.5f);
         }
-        put_file(tpath(p, "tet_bin.off"), b, (size_t) (w - b));
+        tu_put_file(tpath(p, "tet_bin.off"), b, (size_t) (w - b));
         m = NULL;
         CHECK(meshio_read(p, &m) == HX_OK);
         check_tet(m);
         mesh_free(m);
-        put_file(tpath(p, "tet_bin_trunc.off"), b, (size_t) (w - b) - 3);
+        tu_put_file(tpath(p, "tet_bin_trunc.off"), b, (size_t) (w - b) - 3);
         check_refused(p, "truncated", 1.0);
     }
     put_text(tpath(p, "cont.obj"), "v 0 0 \\\n0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
@@ -1109,7 +1100,7 @@ static void test_hostile_files(void)
         size_t len = strlen(nums[k].text);
         if (strcmp(nums[k].name, "nul.obj") == 0)
             len += 1 + strlen(nums[k].text + len + 1);
-        put_file(tpath(p, nums[k].name), nums[k].text, len);
+        tu_put_file(tpath(p, nums[k].name), nums[k].text, len);
         check_refused(p, nums[k].want, 1.0);
     }
     /* nan in a PLY property is a value (eval writes it), in a coordinate an error. */

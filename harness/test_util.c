@@ -1,10 +1,13 @@
 /* test_util.c: synthetic meshes for exactness tests (see test_util.h). */
 #include "test_util.h"
 
+#include "../estimators/estimator.h"
 #include "hx.h"
+#include "hxtest.h"
 #include "vec3.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -128,4 +131,36 @@ void tu_rigid(mesh *m, double s, double a, double b, double c, const double t[3]
             q[r] = s * (R[r][0] * p[0] + R[r][1] * p[1] + R[r][2] * p[2]) + t[r];
         memcpy(p, q, sizeof q);
     }
+}
+
+double *tu_run(const char *name, const mesh *m, const double *normals, double fill)
+{
+    const estimator *e = est_find(name);
+    if (!e) {
+        hxt_fail_msg(__FILE__, __LINE__, name);
+        return NULL;
+    }
+    size_t w = e->kind == EST_NORMAL ? 3 : 1;
+    double *a = malloc(w * m->nv * sizeof *a);
+    HX_ASSERT(a != NULL);
+    for (size_t i = 0; i < w * m->nv; i++)
+        a[i] = fill;
+    est_out o;
+    memset(&o, 0, sizeof o);
+    if (e->kind == EST_NORMAL)
+        o.n = a;
+    else if (e->kind == EST_MEAN)
+        o.H = a;
+    else
+        o.K = a;
+    CHECK(est_compute_default(e, m, e->needs_normal ? normals : NULL, &o) == HX_OK);
+    return a;
+}
+
+void tu_put_file(const char *path, const void *data, size_t n)
+{
+    FILE *fp = fopen(path, "wb");
+    HX_ASSERT(fp);
+    HX_ASSERT(fwrite(data, 1, n, fp) == n);
+    HX_ASSERT(fclose(fp) == 0);
 }

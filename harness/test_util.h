@@ -11,7 +11,12 @@
  * tu_normals: nv by 3 array of +z normals (caller frees).
  * tu_sphere: an icosahedron subdivided `level` times, projected onto the sphere of
  * radius r centred at the origin, faces outward (closed, genus 0); uv = NULL.
- * tu_rigid: apply x -> s R x + t in place (R from Euler angles a, b, c).              */
+ * tu_rigid: apply x -> s R x + t in place (R from Euler angles a, b, c).
+ * tu_run: run the registered estimator `name` (a normal, mean or Gauss kind) on m
+ * at its defaults, normals given to it when it takes one; returns its one output
+ * array (nv, or nv by 3 for a normal; caller frees), prefilled with `fill` so that a
+ * test can see unwritten slots, or NULL (a test failure) if the name is unknown.
+ * tu_put_file: write n bytes to path (a test failure if it cannot).             */
 #ifndef TEST_UTIL_H
 #define TEST_UTIL_H
 
@@ -22,5 +27,7 @@ double tu_euler_kappa(double k1, double k2, double theta0, double phi);
 double *tu_normals(const mesh *m);
 mesh *tu_sphere(int level, double r);
 void tu_rigid(mesh *m, double s, double a, double b, double c, const double t[3]);
+double *tu_run(const char *name, const mesh *m, const double *normals, double fill);
+void tu_put_file(const char *path, const void *data, size_t n);
 
 #endif
