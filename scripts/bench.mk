@@ -6,6 +6,27 @@
 #                         results/bench.tsv, results/bench.png/.pdf, results/bench-table1.tsv
 #                         (Table 1's timing column); exponents and targets (at 1e6 and
 #                         1e7) on stdout; about 10 minutes (580 s) on this 2-core machine
+#   (then, when the peers are installed, make bench-peers: scripts/peers/peers.mk)
+#   make bench-peers      the peers (CGAL jets, VTK vtkCurvatures, MeshLab's curvature
+#                         filters) timed beside our estimators of the comparable pairs
+#                         on the same ~1e6-vertex perturbed exp graph and torus, in the
+#                         same run, after the bench's own table: results/bench-peers.tsv
+#                         (peer / ours ratio of the medians, runs, spreads max/min, RMS
+#                         errors, status) and results/bench-peers.png/.pdf (time per
+#                         vertex against RMS error on the exp graph).  What is timed: ours
+#                         by "bin/bench --mesh FILE" (compute alone, one thread, wall
+#                         clock, 5 runs); CGAL the driver's steady_clock sum over its
+#                         Monge_via_jet_fitting calls (5 process runs); VTK
+#                         vtkCurvatures.Update() (5 runs in one process); MeshLab, which
+#                         has no timer, (wall(6 filters) - median wall(1)) / 5.  The
+#                         peers' timers are wall clocks, so ours is wall too here (CPU in
+#                         results/bench.tsv); under load both are upper bounds, and the
+#                         ratios hold only when the load was steady (the table header
+#                         has the load average before and after).  Without the peers it
+#                         prints one line saying they were skipped (docs/peers.md).
+#                         It took 1164 s at 1e6 vertices (load 3.7-4.0 from other jobs),
+#                         so with the peers make bench is about 30 minutes, not ten;
+#                         BENCH_PEERS_SURFACES=expgraph halves the peer part
 #   make reproduce-fine   Figure 4 top extended to h = 0.002, 0.001 (3 and 12 million
 #                         vertices): results/fig4-fine.tsv, results/fig4-fine.png/.pdf
 #
@@ -31,6 +52,9 @@ FINE_EST    := tangent cotan_mixed cotan_voronoi
 $(BIN)/bench: $(B)/scripts/bench_main.o $(LIB_OBJ)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $^ $(LDLIBS) -o $@
+# (the commit and flags of the "# provenance:" line of bench --mesh tables; spelled
+# out because provenance.mk, which names it PROV_OBJ, is included after this file)
+$(BIN)/bench: $(B)/gen/provenance_build.o
 
 # A benchmark measures the machine now: "make bench" always reruns it (FORCE);
 # "make bench-figure" redraws the figure from the existing table.
@@ -62,3 +86,37 @@ reproduce-fine: results/fig4-fine.tsv results/fig4-fine.png | $(BIN)/harness
 	@echo "results: results/fig4-fine.tsv and figure results/fig4-fine.png"
 
 .PHONY: bench bench-figure reproduce-fine FORCE
+
+# make bench-memory: issue 16's memory targets, measured (not in make test: about
+# 10 minutes and 2 GB).  Two studies on the perturbed exp graph at 3163 x 3163 =
+# 10,004,569 vertices, each run as "harness run STUDY -o TABLE" (the study path:
+# stores to temporary files, rows from them) under a peak-RSS probe (python3's
+# getrusage of the child, the figure /usr/bin/time -v prints as "Maximum resident
+# set size"): an H study (tangent with the exact normal and cotan_mixed, one
+# thread) against MEM_H_KB, and the tensor study (every estimator of
+# experiments/tensor-convergence.exp, listed in MEM_TENSOR, H K theta, exact
+# normals, two threads) against MEM_T_KB; one pass/fail line each, the tables and
+# logs in MEM_DIR, and a non-zero status when a study fails or exceeds its limit.
+# The memory model behind the figures: docs/metrics.md, "Memory of a run".
+MEM_DIR    ?= /tmp/hx-bench-memory
+MEM_GRID   ?= 3163x3163
+MEM_H_KB   ?= 1200000
+MEM_T_KB   ?= 2000000
+MEM_TENSOR := taubin taubin_quad taubin_quad_beta gi_cubic rusinkiewicz quadric jet2 jet3 iccm stable_tensor euler_fit
+MEM_PROBE  := python3 -c 'import resource, subprocess, sys; \
+    rc = subprocess.call(sys.argv[2:], stdout=subprocess.DEVNULL, stderr=open(sys.argv[1], "w")); \
+    print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss); sys.exit(rc)'
+bench-memory: $(BIN)/harness
+	@rm -rf $(MEM_DIR) && mkdir -p $(MEM_DIR)
+	@printf 'surface = expgraph\ngrid = $(MEM_GRID)\nrho = 0.3\nestimators = tangent cotan_mixed\nnormals = exact\nquantities = H\nthreads = 1\n' >$(MEM_DIR)/H.exp
+	@printf 'surface = expgraph\ngrid = $(MEM_GRID)\nrho = 0.3\nestimators = $(MEM_TENSOR)\nnormals = exact\nquantities = H K theta\numbilic = 1e-3\nthreads = 2\n' >$(MEM_DIR)/tensor.exp
+	@fail=0; for s in H:$(MEM_H_KB) tensor:$(MEM_T_KB); do n=$${s%%:*}; lim=$${s#*:}; \
+	    t0=$$(date +%s); \
+	    kb=$$($(MEM_PROBE) $(MEM_DIR)/$$n.log $(BIN)/harness run $(MEM_DIR)/$$n.exp -o $(MEM_DIR)/$$n.tsv --quiet); \
+	    rc=$$?; t1=$$(date +%s); \
+	    if [ $$rc -ne 0 ]; then echo "bench-memory: $$n study FAILED (exit $$rc; $(MEM_DIR)/$$n.log)"; fail=1; \
+	    elif [ "$$kb" -le "$$lim" ]; then echo "bench-memory: $$n study $$kb kB max RSS <= $$lim kB: pass ($$((t1 - t0)) s)"; \
+	    else echo "bench-memory: $$n study $$kb kB max RSS > $$lim kB: FAIL ($$((t1 - t0)) s)"; fail=1; fi; \
+	done; exit $$fail
+
+.PHONY: bench-memory

@@ -67,7 +67,9 @@
  *     doubles) separately and unmaps them on free, while smaller freed blocks stay
  *     in its heap and still count.  NaN where the reset is not permitted.
  *
- * Also (stdout): the fitted exponent b of time ~ N^b per estimator and thread count
+ * Also (stdout): how noisy the runs were (over the rows with >= 3 runs, one thread
+ * and all threads apart: the median and the largest of q3/q1 and of max/min, naming
+ * the noisiest row); the fitted exponent b of time ~ N^b per estimator and thread count
  * (met_order, a least-squares log-log slope), flagged outside [0.95, 1.1]; the
  * one-core throughput targets (issue 7 and the performance issue) with PASS or MISS
  * at every size >= 1e6 measured (and at the largest size otherwise); and, with
@@ -76,18 +78,37 @@
  * whole mesh of that study (torus 63 x 63), one thread, CPU time of compute, median of --table1-repeats
  * runs, beside the paper's 2007 seconds (1.8 GHz Xeon).
  *
+ * A given mesh (--mesh FILE, for the side-by-side peer timing, make bench-peers and
+ * scripts/peers/bench_peers.py): instead of the sizes, samplers and Table 1, the
+ * specs of --only (est_spec_list: names or name(p=v,...), no @source) run on the
+ * mesh read from FILE (PLY, OFF or OBJ, harness/meshio.h), each with the file's
+ * nx ny nz vertex properties as its normal when it needs one ("harness export"
+ * writes the exact normal there; an estimator that needs a normal on a file
+ * without them is refused with one line naming the file), one thread, --repeats R
+ * runs (default 5; never fewer: no budget cut), outputs allocated and NaN-filled
+ * once.  --clock cpu (default, as the one-thread rows above) takes the process's
+ * CPU time of compute, --clock wall its wall time (the peers' own timers are wall
+ * clocks, so the peer/ours ratios use wall for both).  The table has the columns
+ * below (h nan, kind = the estimator's kind, threads 1) and, last, the median CPU
+ * time of the same runs, cpu_ns_per_vertex_median, after a "# provenance: "
+ * line (harness/provenance.h) and a "# bench --mesh" line naming the file, the
+ * clock and the runs.
+ *
  * Usage: bench [-o TABLE] [--table1 EXP] [--table1-out FILE] [--sizes N,N,...]
  *              [--repeats R] [--repeats-small R] [--repeats-large R] [--budget S] [--skip-slow NS]
  *              [--only NAME,NAME,...] [--specs SPEC,...] [--threads T] [--sampler NAME]
  *              [--sampler-sizes N,N,...] [--no-samplers]
+ *        bench --mesh FILE --only SPEC,... [--repeats R] [--clock cpu|wall] [-o TABLE]
  *        bench --summary TABLE      (exponents and targets of an existing table)
  * Exit status 0 (targets are recorded, not asserted), 1 on an error, 2 usage.   */
 #include "../estimators/estimator.h"
 #include "../harness/hx.h"
 #include "../harness/num.h"
 #include "../harness/mesh.h"
+#include "../harness/meshio.h"
 #include "../harness/metrics.h"
 #include "../harness/out.h"
+#include "../harness/provenance.h"
 #include "../harness/run.h"
 #include "../harness/samp.h"
 #include "../surfaces/surface.h"
@@ -922,8 +943,42 @@ static void targets_print(FILE *fp)
         }
 }
 
+/* How noisy the runs were: over the rows with >= 3 runs (one thread and all
+ * threads apart), the median and the largest of q3/q1 and of max/min.            */
+static void noise_print(FILE *fp)
+{
+    for (int multi = 0; multi < 2; multi++) {
+        static double iqr[BENCH_MAXROW], rng[BENCH_MAXROW];
+        int n = 0, worst = -1;
+        for (int i = 0; i < nrows; i++) {
+            const bench_row *r = &rows[i];
+            if ((r->threads > 1) != multi || r->repeats < 3 || !(r->min > 0.0) || !isfinite(r->max))
+                continue;
+            iqr[n] = isfinite(r->q1) && r->q1 > 0.0 ? r->q3 / r->q1 : (double) NAN;
+            rng[n] = r->max / r->min;
+            if (worst < 0 || rng[n] > rows[worst].max / rows[worst].min)
+                worst = i;
+            n++;
+        }
+        if (!n)
+            continue;
+        double iqr_med = (double) NAN, iqr_max = (double) NAN, rng_med, lo, rng_max;
+        int ni = 0;
+        for (int k = 0; k < n; k++)
+            if (isfinite(iqr[k]))
+                iqr[ni++] = iqr[k];
+        if (ni)
+            spread(iqr, ni, &iqr_med, &lo, &iqr_max);
+        spread(rng, n, &rng_med, &lo, &rng_max);
+        fprintf(fp, "noise of the runs (%s rows, %d with >= 3 runs): q3/q1 median %.3f, largest %.3f; max/min median "
+                    "%.3f, largest %.3f (%s, %zu vertices, %d runs)\n", multi ? "all-threads" : "one-thread", n,
+                iqr_med, iqr_max, rng_med, rng_max, rows[worst].name, rows[worst].nv, rows[worst].repeats);
+    }
+}
+
 static void summary(FILE *fp, int T)
 {
+    noise_print(fp);
     /* Exponents, in the order of the table. */
     fprintf(fp, "fitted exponent b of time ~ N^b (least squares over the sizes, of the median and of the "
                 "fastest run; want 0.95 <= b <= 1.1):\n");
@@ -1021,6 +1076,103 @@ static int read_table(const char *path)
     return HX_OK;
 }
 
+/* ---- a given mesh (--mesh) --------------------------------------------------------- */
+
+/* Time the specs of list on the mesh in path, one thread, R runs each (clock: 1 wall,
+ * 0 CPU), and write their rows to output (see the file header).                    */
+static int bench_file(const char *path, const char *list, int R, int wall, const char *output)
+{
+    static est_spec spec[BENCH_MAXEST];
+    static double cpu_med[BENCH_MAXROW];   /* per row: the median CPU time, ns per vertex */
+    int nspec = 0;
+    if (!list[0])
+        HX_ERROR(HX_EINVAL, "bench: --mesh %s needs --only SPEC,... (the estimators to time)", path);
+    if (est_spec_list("bench: --only", list, "exact", spec, NULL, BENCH_MAXEST, &nspec))
+        return HX_EINVAL;
+    for (int s = 0; s < nspec; s++) {
+        if (spec[s].normal)
+            HX_ERROR(HX_EINVAL, "bench: --only: %s: with --mesh the normal is the file's (nx ny nz); drop '@%s'",
+                     spec[s].label, spec[s].source);
+        if (strlen(spec[s].name) >= sizeof rows[0].name)
+            HX_ERROR(HX_EINVAL, "bench: --only: '%s' is longer than %zu characters", spec[s].name,
+                     sizeof rows[0].name - 1);
+    }
+    static const char *const nn[3] = {"nx", "ny", "nz"};
+    double *nv3[3] = {NULL, NULL, NULL};
+    mesh *m = NULL;
+    int rc = meshio_read_vprops(path, &m, 3, nn, nv3);
+    if (rc)
+        return rc;
+    size_t nv = m->nv;
+    double *n = NULL;
+    if (nv3[0] && nv3[1] && nv3[2]) {
+        n = hx_alloc(3 * nv, sizeof *n, "the file's normals");
+        if (!n)
+            rc = HX_ENOMEM;
+        for (size_t i = 0; n && i < nv; i++)
+            for (int c = 0; c < 3; c++)
+                n[3 * i + c] = nv3[c][i];
+    }
+    for (int c = 0; c < 3; c++)
+        free(nv3[c]);
+    for (int s = 0; s < nspec && !rc; s++)
+        if (spec[s].e->needs_normal && !n) {
+            HX_REPORT(HX_EINVAL, "bench: %s: %s needs a normal and the file has no nx ny nz vertex properties "
+                     "(write the mesh with 'harness export', PLY)", path, spec[s].name);
+            rc = HX_EINVAL;
+        }
+    set_threads(1);
+    if (!rc)
+        printf("bench: %s: %zu vertices, %zu faces; %d spec%s, one thread, %d runs each, %s time\n", path, nv,
+               m->nf, nspec, nspec == 1 ? "" : "s", R, wall ? "wall" : "CPU");
+    fflush(stdout);
+    for (int s = 0; s < nspec && !rc; s++) {
+        const est_spec *sp = &spec[s];
+        est_out o;
+        if ((rc = est_out_alloc(sp->e->kind, nv, &o)) != 0)
+            break;
+        bench_row *row = add_row(sp->name, est_kind_name(sp->e->kind), nv, (double) NAN, 1);
+        double t[BENCH_MAXREP], tc[BENCH_MAXREP], lo, hi;
+        for (int r = 0; r < R && !rc; r++) {
+            est_timing tm;
+            rc = est_run_into(sp->e, sp->par, m, n, &o, &tm);
+            t[r] = (wall ? tm.wall : tm.cpu) * 1e9 / (double) nv;
+            tc[r] = tm.cpu * 1e9 / (double) nv;
+        }
+        if (!rc)
+            spread(tc, R, &cpu_med[nrows - 1], &lo, &hi);
+        est_out_free(&o);
+        if (rc) {
+            snprintf(row->status, sizeof row->status, "failed");
+            break;
+        }
+        row_stats(row, t, R);
+        print_row(row);
+    }
+    free(n);
+    mesh_free(m);
+    if (rc)
+        return rc;
+    out_file of;
+    if ((rc = out_open(&of, output)) != 0)
+        return rc;
+    char cpu[256];
+    cpu_model(cpu, sizeof cpu);
+    prov_fprint(of.fp, "# provenance: ");
+    fprintf(of.fp, "# bench --mesh %s: %s; one thread, %s time of compute, %d runs per spec; normals: the file's "
+                   "nx ny nz\n", path, cpu, wall ? "wall" : "CPU", R);
+    fprintf(of.fp, "estimator\tkind\tvertices\th\tthreads\trepeats\tns_per_vertex_median\tns_per_vertex_min\t"
+                   "ns_per_vertex_max\tmvertices_per_s\tbytes_per_vertex\trss_bytes_per_vertex\tstatus\t"
+                   "ns_per_vertex_q1\tns_per_vertex_q3\tcpu_ns_per_vertex_median\n");
+    for (int i = 0; i < nrows; i++) {
+        const bench_row *r = &rows[i];
+        fprintf(of.fp, "%s\t%s\t%zu\t%.6g\t%d\t%d\t%.4g\t%.4g\t%.4g\t%.4g\t%.1f\t%.1f\t%s\t%.4g\t%.4g\t%.4g\n",
+                r->name, r->kind, r->nv, r->h, r->threads, r->repeats, r->med, r->min, r->max, 1e3 / r->med,
+                r->bytes_model, r->bytes_rss, r->status, r->q1, r->q3, cpu_med[i]);
+    }
+    return out_commit(&of);
+}
+
 /* ---- main ------------------------------------------------------------------------- */
 
 static int usage(const char *msg)
@@ -1032,6 +1184,7 @@ static int usage(const char *msg)
                     "             [--skip-slow NS] [--only NAME,...] [--specs SPEC,...] [--threads T]\n"
                     "             [--sampler NAME]\n"
                     "             [--sampler-sizes N,N,...] [--no-samplers]\n"
+                    "       bench --mesh FILE --only SPEC,... [--repeats R] [--clock cpu|wall] [-o TABLE]\n"
                     "       bench --summary TABLE\n");
     return 2;
 }
@@ -1104,6 +1257,8 @@ int main(int argc, char **argv)
                                          {"sampler", required_argument, 0, 'P'},
                                          {"sampler-sizes", required_argument, 0, 'Z'},
                                          {"no-samplers", no_argument, 0, 'N'},
+                                         {"mesh", required_argument, 0, 'M'},
+                                         {"clock", required_argument, 0, 'C'},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     bench_opts bo = {.repeats = 5, .repeats_small = 11, .repeats_large = 5, .budget = 6.0, .skip_slow = 1000.0,
@@ -1117,6 +1272,8 @@ int main(int argc, char **argv)
     if (bench_specs(BENCH_SPECS, &bo))
         return 1;
     const char *output = "-", *t1 = NULL, *t1out = "results/bench-table1.tsv", *sum = NULL;
+    const char *mesh_file = NULL;   /* --mesh */
+    int wall_clock = 0;             /* --clock wall */
     int t1rep = 21, c;
     hx_gsl_install();
     while ((c = getopt_long(argc, argv, "o:h", opts, NULL)) != -1) {
@@ -1154,6 +1311,12 @@ int main(int argc, char **argv)
             break;
         }
         case 'N': bo.samplers = 0; break;
+        case 'M': mesh_file = optarg; break;
+        case 'C':
+            if (strcmp(optarg, "wall") != 0 && strcmp(optarg, "cpu") != 0)
+                return usage("--clock: want cpu or wall");
+            wall_clock = strcmp(optarg, "wall") == 0;
+            break;
         case 'h':
             usage(NULL);
             return 0;
@@ -1168,6 +1331,8 @@ int main(int argc, char **argv)
         return usage("--repeats, --repeats-small, --repeats-large, --table1-repeats in [1, 64], --threads >= 1, "
                      "--budget > 0");
     qsort(bo.size, bo.nsize, sizeof bo.size[0], cmp_double);
+    if (mesh_file)   /* a given mesh: the specs of --only on it, nothing else */
+        return bench_file(mesh_file, bo.only, bo.repeats, wall_clock, output) ? 1 : 0;
     if (sum) {   /* print the exponents and targets of an existing table */
         if (read_table(sum))
             return 1;
