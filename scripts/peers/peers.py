@@ -3,8 +3,8 @@
 (docs/peers.md; "make peers" runs it).
 
     peers.py run --harness BIN/harness --work DIR --out DIR [--peers cgal,vtk,meshlab]
-                 [--cgal PROGRAM] [--meshlab-max-vertices N] EXP...
-    peers.py meshlab IN.off OUT.tsv TIMES.tsv     (one mesh, under xvfb-run)
+                 [--cgal PROGRAM] [--meshlab-max-vertices N] [--max-vertices N] EXP...
+    peers.py meshlab IN.off OUT.tsv TIMES.tsv [--untimed]   (one mesh: cmd_meshlab)
     peers.py compare A.tsv COLA B.tsv COLB [MASK.ply]   (relative RMS difference)
     peers.py summary --harness BIN/harness --results DIR -o OUT.tsv STUDY...
                  (each peer curve next to our closest method: cmd_summary)
@@ -21,21 +21,33 @@ go to OUT/peers-STUDY.tsv: the study's row columns plus "status".  With several
 seeds each size also gets pooled rows (seed "all": pool_ply, pooled_rows).
 status: ok | missing (the peer is not installed) | crashed (non-zero exit or a
 signal, or a time-out) | garbage (an unreadable or non-numeric output) | wrong vertex
-count | skipped (MeshLab above --meshlab-max-vertices) | unscored (the harness's eval
-refused the values).  A row that is not ok has its identifying columns and "-" for
+count | skipped (MeshLab above --meshlab-max-vertices, any peer above --max-vertices;
+0, the default, is no limit) | unscored (the harness's eval refused the values).  A row that is not ok has its identifying columns and "-" for
 every number; the other peers and meshes go on.
 seconds and us_per_vertex are the peer's own time around the library call only (not
 I/O, not process start): CGAL and VTK time their calls inside the driver; MeshLab's
-meshlabserver cannot, so it is (wall(N filters) - wall(1 filter)) / (N - 1) with N
-copies of the filter in one script, per mesh and algorithm, N = 1e6 / vertices clamped
-to [5, 200] (meshlab_repeat).  A difference below the start-up jitter can come out
-negative: it is written as measured (docs/peers.md).
+meshlabserver cannot, so it is (cpu(N filters) - cpu(empty script)) / N, the CPU time
+of two meshlabserver runs, per algorithm, N = 2e5 / vertices clamped to [1, 200]
+(meshlab_times), on the study's first seed of each size only (the other seeds' rows
+have "-"; pooled rows take the timed seeds').  A difference below the start-up jitter
+can come out negative: it is written as measured (docs/peers.md).
+MeshLab runs in one Xvfb per peers.py run (start_xvfb) and computes all its ten
+quantities in one meshlabserver run (meshlab_values).
+Every child runs in its own process group; SIGINT, SIGTERM and SIGHUP kill them all,
+remove the temporaries and exit with 128 + the signal; tables are written to a
+temporary and renamed, so an interrupted run leaves no partial table.
 Exit status: 0 when every study was processed (whatever the rows' status), 1 on a
-usage or harness error."""
+usage or harness error, 128 + N on signal N."""
 
+import array
+import atexit
 import math
 import os
+import resource
+import select
 import shutil
+import signal
+import socket
 import struct
 import subprocess
 import sys
@@ -45,12 +57,6 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 QUANT_COLS = ("H", "K", "k1", "k2", "d1x", "d1y", "d1z", "nx", "ny", "nz")
 
-
-def meshlab_repeat(nv):
-    """N for MeshLab's timing: enough copies that the N - 1 extra filters (about
-    1e6 vertex-filters, ~10 s at MeshLab's ~10 us per vertex) take well over the
-    process start's jitter (~0.2 s here) on small meshes, 5 on large ones."""
-    return int(max(5, min(200, 1e6 / max(nv, 1))))
 
 TIMEOUT = 1800
 
@@ -145,6 +151,34 @@ def read_ply(path):
     return verts, faces
 
 
+def read_ply_vertices(path):
+    """The vertex properties of a PLY (dict name -> sequence), faces not read: the
+    fast path for MeshLab's outputs (binary little endian, the vertex element first,
+    every vertex property a float: one array.array), else read_ply."""
+    with open(path, "rb") as f:
+        data = f.read()
+    lines, pos = ply_header(data, path)
+    elements = [l.split() for l in lines if l.startswith("element")]
+    if "format binary_little_endian 1.0" in lines and elements and elements[0][1] == "vertex":
+        props, seen = [], False
+        for l in lines:
+            w = l.split()
+            if w[:1] == ["element"]:
+                if seen:
+                    break
+                seen = w[1] == "vertex"
+            elif w[:1] == ["property"] and seen:
+                props.append(w[1:])
+        if props and all(pr[0] in ("float", "float32") for pr in props) and sys.byteorder == "little":
+            nv, k = int(elements[0][2]), len(props)
+            arr = array.array("f")
+            arr.frombytes(data[pos:pos + 4 * k * nv])
+            if len(arr) != k * nv:
+                raise PeerError("garbage", "%s: %d vertex values for %d" % (path, len(arr), k * nv))
+            return {pr[1]: arr[i::k] for i, pr in enumerate(props)}
+    return read_ply(path)[0]
+
+
 def write_off(path, verts, faces):
     with open(path, "w") as f:
         f.write("OFF\n%d %d 0\n" % (len(verts["x"]), len(faces)))
@@ -212,14 +246,14 @@ def pool_ply(paths, out):
         elif w[:2] == ["element", "face"]:
             l = "element face %d" % nf_all
         hdr.append(l)
-    tmp = out + ".tmp"
+    tmp = temp_for(out)
     with open(tmp, "wb") as f:
         f.write(("\n".join(hdr) + "\n").encode("ascii"))
         for b in vblocks:
             f.write(b)
         for b in fblocks:
             f.write(b)
-    os.replace(tmp, out)
+    commit(tmp, out)
     return counts
 
 
@@ -227,7 +261,8 @@ def pool_values(paths, counts, out):
     """The seeds' value files (rows in vertex order, as check_values accepted them)
     with the vertex indices offset like pool_ply's."""
     off = 0
-    with open(out + ".tmp", "w") as o:
+    tmp = temp_for(out)
+    with open(tmp, "w") as o:
         for k, (path, nv) in enumerate(zip(paths, counts)):
             with open(path) as f:
                 head = f.readline()
@@ -237,7 +272,7 @@ def pool_values(paths, counts, out):
                     i, rest = line.split("\t", 1)
                     o.write("%d\t%s" % (int(i) + off, rest))
             off += nv
-    os.replace(out + ".tmp", out)
+    commit(tmp, out)
 
 
 # ---- study files: the mesh keys ------------------------------------------------
@@ -346,85 +381,354 @@ def read_times(path):
     return t
 
 
-def run_peer(cmd, label):
+# ---- child processes, temporaries and signals --------------------------------------
+# Every child runs in a process group of its own (start_new_session) unless this
+# process leads its own group and the child may share it (own_group=False: the
+# MeshLab driver's meshlabserver, so that killing the driver's group kills it too).
+# On SIGINT, SIGTERM or SIGHUP, and at exit, every live group is killed (SIGTERM,
+# then SIGKILL after GRACE seconds), the registered temporaries are removed and the
+# Xvfb server (if this process started one) is stopped; a signal then exits with
+# 128 + its number.  Outputs are written to a temporary and renamed, so an
+# interrupted run leaves no partial table.
+LIVE = {}          # pid -> Popen of running children
+TEMPS = set()      # paths to remove on a signal (temporaries not yet renamed)
+XVFB = {}          # "proc", "sock", "display" of the Xvfb server this process started
+GRACE = 3.0
+
+
+def spawn(cmd, own_group=True, **kw):
+    share = not own_group and os.getpgrp() == os.getpid()
+    p = subprocess.Popen(cmd, start_new_session=not share, **kw)
+    LIVE[p.pid] = (p, not share)
+    return p
+
+
+def reap(p):
+    LIVE.pop(p.pid, None)
+
+
+def kill_children():
+    """SIGTERM to every live child's process group (or the child alone when it shares
+    ours), then SIGKILL to whatever is left after GRACE seconds."""
+    procs = list(LIVE.values())
+    for p, group in procs:
+        try:
+            if group:
+                os.killpg(p.pid, signal.SIGTERM)
+            else:
+                p.send_signal(signal.SIGTERM)
+        except (ProcessLookupError, PermissionError):
+            pass
+    t_end = time.time() + GRACE
+    for p, group in procs:
+        try:
+            p.wait(timeout=max(0.0, t_end - time.time()))
+        except subprocess.TimeoutExpired:
+            pass
+        try:   # the group may outlive its leader (e.g. a grandchild)
+            if group:
+                os.killpg(p.pid, signal.SIGKILL)
+            elif p.poll() is None:
+                p.kill()
+        except (ProcessLookupError, PermissionError):
+            pass
+        try:
+            p.wait(timeout=GRACE)
+        except subprocess.TimeoutExpired:
+            pass
+        reap(p)
+
+
+def stop_xvfb():
+    if not XVFB:
+        return
+    p = XVFB.pop("proc")
+    XVFB.pop("sock").close()    # with -terminate Xvfb exits when its last client goes
     try:
-        r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=TIMEOUT)
+        os.killpg(p.pid, signal.SIGTERM)
+        p.wait(timeout=GRACE)
+    except (ProcessLookupError, PermissionError):
+        pass
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+    XVFB.clear()
+
+
+def remove_temps():
+    for t in list(TEMPS):
+        try:
+            if os.path.isdir(t):
+                shutil.rmtree(t, ignore_errors=True)
+            else:
+                os.remove(t)
+        except OSError:
+            pass
+        TEMPS.discard(t)
+
+
+def cleanup():
+    kill_children()
+    remove_temps()
+    stop_xvfb()
+
+
+def on_signal(signo, frame):
+    signal.signal(signo, signal.SIG_IGN)   # no second handler run while cleaning up
+    sys.stderr.write("peers: %s: stopping the peers' processes, no table written\n" % signal.Signals(signo).name)
+    cleanup()
+    os._exit(128 + signo)
+
+
+def install_handlers():
+    for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(s, on_signal)
+    atexit.register(cleanup)
+
+
+def commit(tmp, dest):
+    """Rename a finished temporary onto its destination."""
+    os.replace(tmp, dest)
+    TEMPS.discard(tmp)
+
+
+def temp_for(dest):
+    tmp = "%s.tmp.%d" % (dest, os.getpid())
+    TEMPS.add(tmp)
+    return tmp
+
+
+def start_xvfb():
+    """A virtual X server for meshlabserver (which needs an OpenGL context even
+    headless: QT_QPA_PLATFORM=offscreen aborts with "GLEW initialization failed"),
+    started once per peers.py process and shared by every meshlabserver run: DISPLAY
+    is exported to the children.  -displayfd picks a free display; this process holds
+    one X connection open and Xvfb runs with -terminate, so the server exits when
+    that connection closes, even if this process is killed with SIGKILL.  Returns
+    None when DISPLAY is already set, else the display name; raises PeerError when
+    Xvfb does not start."""
+    if os.environ.get("DISPLAY"):
+        return None
+    exe = shutil.which("Xvfb")
+    if not exe:
+        raise PeerError("missing", "Xvfb not installed (xvfb)")
+    r, w = os.pipe()
+    p = subprocess.Popen([exe, "-displayfd", str(w), "-nolisten", "tcp", "-terminate", "-screen", "0", "640x480x24"],
+                         pass_fds=(w,), start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    os.close(w)
+    buf = b""
+    t_end = time.time() + 30
+    while not buf.endswith(b"\n") and time.time() < t_end:
+        ready, _, _ = select.select([r], [], [], max(0.0, t_end - time.time()))
+        if not ready:
+            break
+        c = os.read(r, 64)
+        if not c:
+            break
+        buf += c
+    os.close(r)
+    try:
+        num = int(buf)
+    except ValueError:
+        p.kill()
+        err = p.communicate()[1].decode("utf-8", "replace").strip().splitlines()[-1:] or [""]
+        raise PeerError("crashed", "Xvfb did not start (%s)" % err[0][:200])
+    sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    try:
+        sock.connect("/tmp/.X11-unix/X%d" % num)
+        # X11 connection setup, little endian, protocol 11.0, no authorisation
+        sock.sendall(b"l\0\x0b\0\0\0\0\0\0\0\0\0")
+        ok = sock.recv(8)[:1] == b"\x01"
+    except OSError:
+        ok = False
+    if not ok:
+        sock.close()
+        p.kill()
+        p.wait()
+        raise PeerError("crashed", "Xvfb :%d refused the connection" % num)
+    XVFB.update(proc=p, sock=sock, display=":%d" % num)
+    os.environ["DISPLAY"] = ":%d" % num
+    sys.stderr.write("peers: Xvfb :%d (pid %d) for meshlabserver\n" % (num, p.pid))
+    return ":%d" % num
+
+
+def run_cmd(cmd):
+    """subprocess.run for the harness's own commands, as a tracked child (killed with
+    the others on a signal)."""
+    p = spawn(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        out, err = p.communicate()
+    finally:
+        reap(p)
+    return subprocess.CompletedProcess(cmd, p.returncode, out, err)
+
+
+def run_peer(cmd, label, own_group=True):
+    """Run a peer program (stdout, stderr kept); returns (stdout, stderr, CPU seconds
+    of the child: user + system, the growth of this process's RUSAGE_CHILDREN, which
+    is the child's own when one child runs at a time, as here)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    try:
+        p = spawn(cmd, own_group=own_group, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     except FileNotFoundError:
         raise PeerError("missing", "%s: %s not found" % (label, cmd[0]))
+    except PermissionError:
+        raise PeerError("missing", "%s: %s not executable" % (label, cmd[0]))
+    out, err = b"", b""
+    try:
+        out, err = p.communicate(timeout=TIMEOUT)
     except subprocess.TimeoutExpired:
+        kill_children()
         raise PeerError("crashed", "%s: no result after %d s" % (label, TIMEOUT))
-    if r.returncode != 0:
-        how = "signal %d" % -r.returncode if r.returncode < 0 else "exit status %d" % r.returncode
-        last = r.stderr.decode("utf-8", "replace").strip().splitlines()[-1:] or [""]
+    finally:
+        reap(p)
+    rc = p.returncode
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+    if rc != 0:
+        how = "signal %d" % -rc if rc < 0 else "exit status %d" % rc
+        last = err.decode("utf-8", "replace").strip().splitlines()[-1:] or [""]
         raise PeerError("crashed", "%s: %s (%s)" % (label, how, last[0][:200]))
-    return r
+    return out, err, cpu
 
 
-# ---- MeshLab: one scalar per run, as vertex quality -------------------------------
-def meshlab_script(template, method, qtype, repeat):
+# ---- MeshLab: one scalar per layer, as vertex quality ------------------------------
+# (label, template, Method, ((quantity, CurvatureType or CurvColorMethod), ...))
+MESHLAB_RUNS = (("meshlab_discrete", "discrete.mlx", 0, (("H", 0), ("K", 1))),
+                ("meshlab_taubin", "principal.mlx", 0, (("H", 0), ("K", 1), ("min", 2), ("max", 3))),
+                ("meshlab_quadric", "principal.mlx", 3, (("H", 0), ("K", 1), ("min", 2), ("max", 3))))
+
+
+def meshlab_filter(template, method=0, qtype=0):
+    """The <filter> element(s) of a template, its @METHOD@ and @TYPE@ set."""
     text = open(os.path.join(HERE, "meshlab", template)).read()
     text = text.replace("@METHOD@", str(method)).replace("@TYPE@", str(qtype))
-    head, rest = text.split("<FilterScript>", 1)
-    body, tail = rest.split("</FilterScript>", 1)
-    return head + "<FilterScript>" + body * repeat + "</FilterScript>" + tail
+    return text.split("<FilterScript>", 1)[1].split("</FilterScript>", 1)[0]
 
 
-def meshlab_one(off, nv, work, template, method, qtype, repeat=1):
-    """(quality list, wall seconds) of one meshlabserver run."""
+def meshlab_write_script(path, filters):
+    tmp = temp_for(path)
+    with open(tmp, "w") as f:
+        f.write("<!DOCTYPE FilterScript>\n<FilterScript>\n" + "".join(filters) + "</FilterScript>\n")
+    commit(tmp, path)
+
+
+def meshlab_server(off, outs, mlx, label):
+    """One meshlabserver run on OFF with script MLX saving layer k to outs[k] (vertex
+    quality only); returns the run's (CPU seconds, wall seconds).  meshlabserver
+    shares this process's group when this process leads one (so that killing the
+    group of "peers.py meshlab" kills it too)."""
     exe = os.environ.get("MESHLABSERVER", "meshlabserver")
-    mlx = os.path.join(work, "s_%s_%d_%d_%d.mlx" % (template[:-4], method, qtype, repeat))
-    ply = os.path.join(work, "o_%s_%d_%d_%d.ply" % (template[:-4], method, qtype, repeat))
-    with open(mlx, "w") as f:
-        f.write(meshlab_script(template, method, qtype, repeat))
-    if os.path.exists(ply):
-        os.remove(ply)
+    cmd = [exe, "-i", off]
+    for k, o in enumerate(outs):
+        if os.path.exists(o):
+            os.remove(o)
+        TEMPS.add(o)
+        cmd += ["-o", o, "-l", str(k), "-m", "vq"]
     t0 = time.perf_counter()
-    run_peer([exe, "-i", off, "-o", ply, "-m", "vq", "-s", mlx], "meshlabserver")
-    wall = time.perf_counter() - t0
+    _, _, cpu = run_peer(cmd + ["-s", mlx], label, own_group=False)
+    return cpu, time.perf_counter() - t0
+
+
+def meshlab_read(ply, nv):
     if not os.path.exists(ply):
         raise PeerError("crashed", "meshlabserver wrote no %s" % ply)
-    verts, _ = read_ply(ply)
+    verts = read_ply_vertices(ply)
+    os.remove(ply)
+    TEMPS.discard(ply)
     q = verts.get("quality")
     if q is None:
         raise PeerError("garbage", "%s: no vertex quality" % ply)
     if len(q) != nv:
         raise PeerError("wrong vertex count", "meshlabserver: %d vertices for %d" % (len(q), nv))
-    return verts, q, wall
+    return verts, q
+
+
+def meshlab_values(off, nv, pts, work):
+    """Every MeshLab quantity of one mesh in one meshlabserver run: the ten filters in
+    one script with "Duplicate Current layer" (meshlab/duplicate.mlx) between them, so
+    layer k holds quantity k as vertex quality, and one "-o -l k -m vq" per layer
+    (checked to equal ten single-filter runs bit for bit: scripts/peers/test.sh,
+    case meshlab_layers).  Returns {(label, quantity): values}."""
+    names, filters = [], []
+    for label, tmpl, method, qs in MESHLAB_RUNS:
+        for qn, qt in qs:
+            if filters:
+                filters.append(meshlab_filter("duplicate.mlx"))
+            filters.append(meshlab_filter(tmpl, method, qt))
+            names.append((label, qn))
+    mlx = os.path.join(work, "meshlab-layers.mlx")
+    meshlab_write_script(mlx, filters)
+    outs = [os.path.join(work, "meshlab-layer%d.ply" % k) for k in range(len(names))]
+    meshlab_server(off, outs, mlx, "meshlabserver")
+    cols = {}
+    for k, (name, o) in enumerate(zip(names, outs)):
+        verts, q = meshlab_read(o, nv)
+        if k == 0:   # same vertices in the same order (MeshLab stores floats)
+            for i in range(nv):
+                for c, ax in enumerate("xyz"):
+                    if abs(verts[ax][i] - pts[i][c]) > 1e-6 * (1 + abs(pts[i][c])):
+                        raise PeerError("wrong vertex count", "meshlabserver moved or reordered vertex %d" % i)
+        cols[name] = q
+    return cols
+
+
+def meshlab_repeat(nv):
+    """N for MeshLab's timing: about MESHLAB_BUDGET vertex-filters (~1 s of CPU at
+    MeshLab's 2-10 us per vertex), 1 to 200 copies."""
+    return int(max(1, min(200, math.ceil(MESHLAB_BUDGET / max(nv, 1)))))
+
+
+MESHLAB_BUDGET = 2e5
+
+
+def meshlab_times(off, nv, work):
+    """Seconds of each MeshLab filter on this mesh.  meshlabserver cannot time its
+    filters, so: one run with an empty script (load, save) and per algorithm one run
+    with N copies of its filter (meshlab_repeat), each saving the same output; the
+    filter's time is (cpu(N filters) - cpu(empty)) / N with cpu the process's user +
+    system time.  CPU time, not wall time, because on a shared machine the wall time
+    of two process starts differs by far more than a small mesh's filter time; the
+    filters run on one thread, so on an idle machine the two agree."""
+    empty = os.path.join(work, "meshlab-empty.mlx")
+    meshlab_write_script(empty, [])
+    out = [os.path.join(work, "meshlab-time.ply")]
+    cpu0, _ = meshlab_server(off, out, empty, "meshlabserver")
+    meshlab_read(out[0], nv)
+    nrep = meshlab_repeat(nv)
+    secs = {}
+    for label, tmpl, method, qs in MESHLAB_RUNS:
+        mlx = os.path.join(work, "meshlab-time-%s.mlx" % label)
+        meshlab_write_script(mlx, [meshlab_filter(tmpl, method, qs[0][1])] * nrep)
+        cpu, _ = meshlab_server(off, out, mlx, "meshlabserver")
+        meshlab_read(out[0], nv)
+        secs[label] = (cpu - cpu0) / nrep
+    return secs
 
 
 def cmd_meshlab(argv):
-    """peers.py meshlab IN.off OUT.tsv TIMES.tsv: every MeshLab quantity of one mesh."""
+    """peers.py meshlab IN.off OUT.tsv TIMES.tsv [--untimed]: every MeshLab quantity of
+    one mesh (one meshlabserver run), and unless --untimed the filters' times
+    (meshlab_times; TIMES.tsv has only its header with --untimed).  Starts its own
+    Xvfb when DISPLAY is not set."""
+    untimed = "--untimed" in argv
+    argv = [a for a in argv if a != "--untimed"]
     if len(argv) != 3:
-        fail("usage: peers.py meshlab IN.off OUT.tsv TIMES.tsv")
+        fail("usage: peers.py meshlab IN.off OUT.tsv TIMES.tsv [--untimed]")
+    install_handlers()
     off, out, times = argv
     with open(off) as f:
         f.readline()
         nv = int(f.readline().split()[0])
         pts = [tuple(float(t) for t in f.readline().split()) for _ in range(nv)]
     work = os.path.dirname(os.path.abspath(out))
-    cols, secs = {}, {}
-    runs = [("meshlab_discrete", "discrete.mlx", 0, {"H": 0, "K": 1}),
-            ("meshlab_taubin", "principal.mlx", 0, {"H": 0, "K": 1, "min": 2, "max": 3}),
-            ("meshlab_quadric", "principal.mlx", 3, {"H": 0, "K": 1, "min": 2, "max": 3})]
     try:
-        for name, tmpl, method, qs in runs:
-            wall1 = None
-            for qn, qt in qs.items():
-                verts, q, wall = meshlab_one(off, nv, work, tmpl, method, qt)
-                if wall1 is None:
-                    wall1 = wall
-                    # same vertices in the same order (MeshLab stores floats)
-                    for i in range(nv):
-                        for c, k in enumerate("xyz"):
-                            if abs(verts[k][i] - pts[i][c]) > 1e-6 * (1 + abs(pts[i][c])):
-                                raise PeerError("wrong vertex count",
-                                                "meshlabserver moved or reordered vertex %d" % i)
-                cols[(name, qn)] = q
-            nrep = meshlab_repeat(nv)
-            _, _, walln = meshlab_one(off, nv, work, tmpl, method, qs["H"], nrep)
-            secs[name] = (walln - wall1) / (nrep - 1)
+        start_xvfb()
+        cols = meshlab_values(off, nv, pts, work)
+        secs = {} if untimed else meshlab_times(off, nv, work)
     except PeerError as e:
         sys.stderr.write("peers: meshlab: %s\n" % e.detail)
+        cleanup()
         sys.exit({"crashed": 3, "garbage": 4, "wrong vertex count": 5, "missing": 6}.get(e.status, 1))
     names = ["meshlab_discrete_H", "meshlab_discrete_K"]
     for name in ("meshlab_taubin", "meshlab_quadric"):
@@ -432,22 +736,25 @@ def cmd_meshlab(argv):
         a, b = cols[(name, "min")], cols[(name, "max")]
         cols[(name, "k1")] = [max(x, y) for x, y in zip(a, b)]   # MeshLab's Min/Max are unordered
         cols[(name, "k2")] = [min(x, y) for x, y in zip(a, b)]
-    with open(out, "w") as f:
+    tmp = temp_for(out)
+    with open(tmp, "w") as f:
         f.write("vertex\t" + "\t".join(names) + "\n")
         for i in range(nv):
             vals = [cols[tuple(n.rsplit("_", 1))][i] for n in names]
             f.write("%d\t%s\n" % (i, "\t".join(repr(float(v)) for v in vals)))
-    with open(times, "w") as f:
+    tmpt = temp_for(times)
+    with open(tmpt, "w") as f:
         f.write("name\tseconds\tvertices\n")
         for name, s in secs.items():
             f.write("%s\t%.9g\t%d\n" % (name, s, nv))
+    commit(tmp, out)
+    commit(tmpt, times)
 
 
 # ---- the peers -----------------------------------------------------------------
 def vtk_python():
     for py in ("/usr/bin/python3", sys.executable):
-        if py and os.path.exists(py) and subprocess.run([py, "-c", "import vtk"], stdout=subprocess.DEVNULL,
-                                                        stderr=subprocess.DEVNULL).returncode == 0:
+        if py and os.path.exists(py) and run_cmd([py, "-c", "import vtk"]).returncode == 0:
             return py
     return None
 
@@ -459,28 +766,45 @@ def peer_table(opts):
     peers = {}
     cgal = opts["cgal"] if not os.environ.get("HX_NO_PEERS") else None
     peers["cgal"] = ({"cgal_jet2": ("cgal_fit(sign:faces)", 2), "cgal_jet3": ("cgal_fit(sign:faces)", 2)},
-                     (lambda off, tsv, tim: run_peer([cgal, off, tsv, tim], "cgal_jet"))
+                     (lambda off, tsv, tim, timed=True: run_peer([cgal, off, tsv, tim], "cgal_jet"))
                      if cgal and os.access(cgal, os.X_OK) else "CGAL driver not built (libcgal-dev libeigen3-dev)")
     py = vtk_python() if not os.environ.get("HX_NO_PEERS") else None
     peers["vtk"] = ({"vtk": ("faces", 1)},
-                    (lambda off, tsv, tim: run_peer([py, os.path.join(HERE, "vtk_curv.py"), off, tsv, tim], "vtk_curv"))
+                    (lambda off, tsv, tim, timed=True: run_peer([py, os.path.join(HERE, "vtk_curv.py"), off, tsv, tim],
+                                                                 "vtk_curv"))
                     if py else "python3-vtk9 not installed")
     ml = shutil.which(os.environ.get("MESHLABSERVER", "meshlabserver")) if not os.environ.get("HX_NO_PEERS") else None
-    xr = shutil.which("xvfb-run")
+    xv = shutil.which("Xvfb") or os.environ.get("DISPLAY")
     peers["meshlab"] = ({"meshlab_discrete": ("faces", 1), "meshlab_taubin": ("meshlab_vertex", 1),
                          "meshlab_quadric": ("meshlab_vertex", 2)},
-                        (lambda off, tsv, tim: run_peer(([xr, "-a"] if "DISPLAY" not in os.environ else []) +
-                                                        [sys.executable, os.path.abspath(__file__), "meshlab", off, tsv, tim],
-                                                        "meshlab"))
-                        if ml and (xr or "DISPLAY" in os.environ) else "meshlab or xvfb not installed")
+                        (lambda off, tsv, tim, timed=True: (
+                            display_once(),
+                            run_peer([sys.executable, os.path.abspath(__file__), "meshlab", off, tsv, tim] +
+                                     ([] if timed else ["--untimed"]), "meshlab")))
+                        if ml and xv else "meshlab or xvfb not installed")
     return peers
+
+
+XVFB_FAILED = []
+
+
+def display_once():
+    """One Xvfb for every meshlabserver run of this peers.py run (start_xvfb); a
+    failure is remembered and given to every later mesh."""
+    if XVFB_FAILED:
+        raise XVFB_FAILED[0]
+    try:
+        start_xvfb()
+    except PeerError as e:
+        XVFB_FAILED.append(e)
+        raise
 
 
 def harness_header(harness, work):
     """The study row columns, from a tiny study (harness/table.c run_columns)."""
     p = os.path.join(work, "header.tsv")
-    r = subprocess.run([harness, "study", "--surface", "torus", "--grid", "5x5", "--estimators", "taubin",
-                        "--quiet", "-o", p], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    r = run_cmd([harness, "study", "--surface", "torus", "--grid", "5x5", "--estimators", "taubin",
+                 "--quiet", "-o", p])
     if r.returncode != 0:
         fail("%s study: %s" % (harness, r.stderr.decode().strip()))
     return open(p).readline().rstrip("\n").split("\t")
@@ -535,7 +859,7 @@ def score(opts, ply, sub, label, normals, quants, work, mesh, keys, seed, pooled
         args.append("--no-weld")   # the seeds' components stay apart even where positions coincide
     if "umbilic" in keys:
         args += ["--umbilic", keys["umbilic"]]
-    r = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    r = run_cmd(args)
     if r.returncode != 0:
         raise PeerError("unscored", "harness eval: " + r.stderr.decode("utf-8", "replace").strip()[:300])
     out = []
@@ -552,7 +876,10 @@ def score(opts, ply, sub, label, normals, quants, work, mesh, keys, seed, pooled
 
 
 def set_time(row, t, nv):
-    if t is not None:
+    """The peer's own time (None: not timed, "-")."""
+    if t is None:
+        row["seconds"] = row["us_per_vertex"] = "-"
+    else:
         row["seconds"] = "%.6f" % t
         row["us_per_vertex"] = "%.6f" % (1e6 * t / nv)
 
@@ -578,9 +905,12 @@ def pooled_rows(opts, header, group, labels, quants, keys, work):
             sub = os.path.join(work, "values-%s.tsv" % label)
             pool_values([os.path.join(os.path.dirname(g["ply"]), "values-%s.tsv" % label) for g in group], counts, sub)
             for row in score(opts, ply, sub, label, normals, quants, work, mesh, keys, "all", pooled=True):
-                ts = [peer_seconds(g["times"], label, row["quantity"]) for g in group]
-                if all(t is not None for t in ts):
-                    set_time(row, sum(ts) / len(ts), nmean)
+                # the seeds that were timed (MeshLab: the first only): mean seconds, and
+                # us_per_vertex over their vertices
+                ts = [(peer_seconds(g["times"], label, row["quantity"]), n) for g, n in zip(group, counts)]
+                ts = [(t, n) for t, n in ts if t is not None]
+                set_time(row, sum(t for t, _ in ts) / len(ts) if ts else None,
+                         sum(n for _, n in ts) / len(ts) if ts else 1)
                 row["vertices"] = "%d" % nmean
                 rows.append(row)
     except PeerError as e:
@@ -594,15 +924,15 @@ def pooled_rows(opts, header, group, labels, quants, keys, work):
 
 def cmd_run(argv):
     opts = {"harness": None, "work": None, "out": "results", "peers": "cgal,vtk,meshlab", "cgal": None,
-            "meshlab_max": 300000}
+            "meshlab_max": 300000, "max": 0}
     exps = []
     i = 0
     while i < len(argv):
         a = argv[i]
-        if a in ("--harness", "--work", "--out", "--peers", "--cgal", "--meshlab-max-vertices"):
+        if a in ("--harness", "--work", "--out", "--peers", "--cgal", "--meshlab-max-vertices", "--max-vertices"):
             if i + 1 >= len(argv):
                 fail("%s needs a value" % a)
-            key = {"--meshlab-max-vertices": "meshlab_max"}.get(a, a[2:])
+            key = {"--meshlab-max-vertices": "meshlab_max", "--max-vertices": "max"}.get(a, a[2:])
             opts[key] = argv[i + 1]
             i += 2
         elif a.startswith("-"):
@@ -612,7 +942,14 @@ def cmd_run(argv):
             i += 1
     if not opts["harness"] or not opts["work"] or not exps:
         fail("usage: peers.py run --harness BIN --work DIR --out DIR [--peers LIST] [--cgal PROG] EXP...")
-    opts["meshlab_max"] = int(opts["meshlab_max"])
+    for k, name in (("meshlab_max", "--meshlab-max-vertices"), ("max", "--max-vertices")):
+        try:
+            opts[k] = int(opts[k])
+            if opts[k] < 0:
+                raise ValueError
+        except ValueError:
+            fail("%s %s: not a whole number >= 0 (0: no limit for --max-vertices)" % (name, opts[k]))
+    install_handlers()
     os.makedirs(opts["work"], exist_ok=True)
     os.makedirs(opts["out"], exist_ok=True)
     header = harness_header(opts["harness"], opts["work"]) + ["status"]
@@ -626,13 +963,13 @@ def cmd_run(argv):
         study = os.path.splitext(os.path.basename(exp))[0]
         quants = [q for q in split_list(keys.get("quantities", "H K theta normal"))]
         rows, counts, groups = [], {}, {}
-        nseed = len(split_list(keys.get("seeds", "1")))
+        seeds = split_list(keys.get("seeds", "1"))
+        nseed = len(seeds)
         for mi, mesh in enumerate(study_meshes(keys)):
             mdir = os.path.join(opts["work"], study, "m%03d" % mi)
             os.makedirs(mdir, exist_ok=True)
             ply, off = os.path.join(mdir, "mesh.ply"), os.path.join(mdir, "mesh.off")
-            r = subprocess.run([opts["harness"]] + export_args(keys, mesh) + ["-o", ply],
-                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+            r = run_cmd([opts["harness"]] + export_args(keys, mesh) + ["-o", ply])
             if r.returncode != 0:
                 fail("%s: export: %s" % (exp, r.stderr.decode().strip()))
             # the h the study reports (for --grid sizes: the smaller spacing), from export's summary line
@@ -651,13 +988,18 @@ def cmd_run(argv):
                         raise PeerError("missing", runner)
                     if p == "meshlab" and nv > opts["meshlab_max"]:
                         raise PeerError("skipped", "%d vertices > --meshlab-max-vertices %d" % (nv, opts["meshlab_max"]))
+                    if opts["max"] and nv > opts["max"]:
+                        raise PeerError("skipped", "%d vertices > --max-vertices %d" % (nv, opts["max"]))
                     for f in (tsv, tim):
                         if os.path.exists(f):
                             os.remove(f)
+                        TEMPS.add(f)   # removed if this run is interrupted
                     t0 = time.time()
-                    runner(off, tsv, tim)
+                    # MeshLab's timing runs (meshlab_times) only on the study's first seed of each size
+                    runner(off, tsv, tim, p != "meshlab" or mesh["seed"] == seeds[0])
                     check_values(tsv, nv)
                     times = read_times(tim)
+                    TEMPS.difference_update((tsv, tim))
                     sys.stderr.write("peers: %s %s %s %s seed %s (%d vertices): %s in %.1f s\n" %
                                      (study, mesh["surface"], mesh["sampler"], mesh["size"], mesh["seed"], nv, p,
                                       time.time() - t0))
@@ -683,14 +1025,14 @@ def cmd_run(argv):
                     rows += pooled_rows(opts, header, groups[gk], labels, quants, keys,
                                         os.path.join(opts["work"], study, "pool%03d-%s" % (mi, p)))
         dest = os.path.join(opts["out"], "peers-%s.tsv" % study)
-        tmp = dest + ".tmp.%d" % os.getpid()
+        tmp = temp_for(dest)
         with open(tmp, "w") as f:
             f.write("\t".join(header) + "\n")
             for row in rows:
                 f.write("\t".join(row.get(c, "-") for c in header) + "\n")
             f.flush()
             os.fsync(f.fileno())
-        os.replace(tmp, dest)
+        commit(tmp, dest)
         sys.stderr.write("peers: wrote %s (%d rows; %s)\n" % (dest, len(rows), ", ".join(
             "%s %d" % kv for kv in sorted(counts.items()))))
 
@@ -708,7 +1050,7 @@ CURVE = ("surface", "sampler", "rho", "noise", "sigma", "noise_power")
 SUMMARY_COLS = ("study", "peer", "quantity", "peer_normals", "ours", "ours_normals") + CURVE + (
     "sizes", "h_finest", "seed", "status", "peer_rms", "ours_rms", "rms_ratio", "peer_median", "ours_median",
     "peer_order_rms", "ours_order_rms", "peer_order_median", "ours_order_median",
-    "peer_us_per_vertex", "ours_us_per_vertex")
+    "peer_us_per_vertex", "ours_us_per_vertex", "note")
 
 
 def read_table(path):
@@ -734,7 +1076,7 @@ def fitted_orders(harness, header, rows, work):
         f.write("\t".join(header) + "\n")
         for r in rows:
             f.write("\t".join(r.get(c, "-") for c in header) + "\n")
-    r = subprocess.run([harness, "orders", p], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    r = run_cmd([harness, "orders", p])
     if r.returncode != 0:
         fail("harness orders: %s" % r.stderr.decode("utf-8", "replace").strip()[:300])
     text = (r.stdout + r.stderr).decode("utf-8", "replace")
@@ -768,7 +1110,9 @@ def cmd_summary(argv):
             i += 1
     if not opts["harness"] or not opts["o"]:
         fail("usage: peers.py summary --harness BIN --results DIR -o OUT.tsv STUDY...")
+    install_handlers()
     work = tempfile.mkdtemp(prefix="hx-peers-summary.")
+    TEMPS.add(work)
     try:
         summary_rows(opts, studies, work)
     finally:
@@ -810,11 +1154,19 @@ def summary_rows(opts, studies, work):
                     src = orows[0]["normals"]
                     orows = [r for r in orows if r["normals"] == src]
             ok = [r for r in prows if r.get("status") == "ok"]
-            status = "ok" if len(ok) == len(prows) else "; ".join(sorted({r["status"] for r in prows if r["status"] != "ok"}))
+            notok = sorted({r["status"] for r in prows if r.get("status") != "ok"})
+            # a curve with some sizes skipped (MeshLab above its vertex limit) is still
+            # compared on the sizes it has; "note" names the others
+            status = "ok" if ok and set(notok) <= {"skipped"} else "; ".join(notok) or "ok"
+            note = "; ".join("%s at h = %s" % (st, ", ".join(sorted({r["h"] for r in prows if r["status"] == st},
+                                                                   key=float, reverse=True))) for st in notok) or "-"
             if status == "ok" and ours is None:
                 status = "no study table (make reproduce)"
             elif status == "ok" and not orows:
-                status = "%s not in the study" % name
+                # the estimator may be in the study without this quantity (irregular's
+                # jet2 and jet3 write no normal rows)
+                status = ("%s has no %s rows in the study" % (name, q)
+                          if any(r.get("estimator") == name for r in ours) else "%s not in the study" % name)
             pooled = any(r["seed"] == "all" for r in prows)
             seed = "all" if pooled else prows[0]["seed"]
             pick = lambda rows: {"%.6g" % float(r["h"]): r for r in rows if r["seed"] == seed}
@@ -823,7 +1175,7 @@ def summary_rows(opts, studies, work):
             row = {c: "-" for c in SUMMARY_COLS}
             row.update({"study": study, "peer": label, "quantity": q, "peer_normals": prows[0]["normals"],
                         "ours": name, "ours_normals": orows[0]["normals"] if orows else "-",
-                        "sizes": str(len({r["h"] for r in prows})), "seed": seed, "status": status})
+                        "sizes": str(len({r["h"] for r in prows})), "seed": seed, "status": status, "note": note})
             row.update(dict(zip(CURVE, key[2:])))
             if common:
                 hf = min(common, key=float)
@@ -841,14 +1193,17 @@ def summary_rows(opts, studies, work):
             if ok:
                 row["peer_order_rms"], row["peer_order_median"] = fitted_orders(opts["harness"], pheader, ok, work)
             if orows:
-                row["ours_order_rms"], row["ours_order_median"] = fitted_orders(opts["harness"], pheader[:-1], orows, work)
+                # ours fitted on the sizes the peer has (the same range of h)
+                hs = {"%.6g" % float(r["h"]) for r in ok}
+                same = [r for r in orows if "%.6g" % float(r["h"]) in hs]
+                row["ours_order_rms"], row["ours_order_median"] = fitted_orders(opts["harness"], pheader[:-1], same, work)
             out.append(row)
-    tmp = opts["o"] + ".tmp.%d" % os.getpid()
+    tmp = temp_for(opts["o"])
     with open(tmp, "w") as f:
         f.write("\t".join(SUMMARY_COLS) + "\n")
         for r in out:
             f.write("\t".join(r[c] for c in SUMMARY_COLS) + "\n")
-    os.replace(tmp, opts["o"])
+    commit(tmp, opts["o"])
     sys.stderr.write("peers: wrote %s (%d rows)\n" % (opts["o"], len(out)))
 
 
