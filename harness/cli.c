@@ -12,6 +12,7 @@
 #include "out.h"
 #include "num.h"
 #include "progress.h"
+#include "provenance.h"
 #include "run.h"
 
 #include <ctype.h>
@@ -726,7 +727,8 @@ static void program_usage(FILE *fp)
     for (int i = 0; cmds[i].name; i++)
         fprintf(fp, "  %-7s %s\n  %-7s   %s\n", cmds[i].name, cmds[i].synopsis, "", cmds[i].summary);
     fprintf(fp, "'harness COMMAND --help' shows a command's options; 'harness --version' the\n"
-                "version.  Exit status: 0 success, 1 error, 2 usage error.\n");
+                "version and the build's provenance line.  Exit status: 0 success, 1 error,\n"
+                "2 usage error.\n");
 }
 
 static int cmd_help(int argc, char **argv)
@@ -770,7 +772,10 @@ int cli_main(int argc, char **argv)
         return stdout_status("--help", 0);
     }
     if (strcmp(argv[1], "--version") == 0) {
+        /* and the provenance line that heads published tables (provenance.h), for
+         * scripts that write tables of their own (scripts/peers/)              */
         printf("harness %s\n", HARNESS_VERSION);
+        prov_fprint(stdout, "# provenance: ");
         return stdout_status("--version", 0);
     }
     for (int i = 0; cmds[i].name; i++)

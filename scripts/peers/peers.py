@@ -800,6 +800,16 @@ def display_once():
         raise
 
 
+def harness_provenance(harness):
+    """The "# provenance:" line of the harness build (harness --version), which heads
+    the peer tables as it heads the harness's own published tables."""
+    r = run_cmd([harness, "--version"])
+    line = [l for l in r.stdout.decode(errors="replace").splitlines() if l.startswith("# provenance:")]
+    if r.returncode != 0 or not line:
+        fail("%s --version: no provenance line" % harness)
+    return line[0]
+
+
 def harness_header(harness, work):
     """The study row columns, from a tiny study (harness/table.c run_columns)."""
     p = os.path.join(work, "header.tsv")
@@ -1027,6 +1037,7 @@ def cmd_run(argv):
         dest = os.path.join(opts["out"], "peers-%s.tsv" % study)
         tmp = temp_for(dest)
         with open(tmp, "w") as f:
+            f.write(harness_provenance(opts["harness"]) + "\n")
             f.write("\t".join(header) + "\n")
             for row in rows:
                 f.write("\t".join(row.get(c, "-") for c in header) + "\n")
@@ -1134,7 +1145,7 @@ def summary_rows(opts, studies, work):
                 ours = t
                 break
         with open(os.path.join(opts["results"], "peers-%s.tsv" % study)) as f:
-            pheader = f.readline().rstrip("\n").split("\t")
+            pheader = next(l for l in f if not l.startswith("#")).rstrip("\n").split("\t")
         curves = {}
         for r in peer:
             curves.setdefault((r["estimator"], r["quantity"]) + tuple(r.get(c, "-") for c in CURVE), []).append(r)

@@ -72,7 +72,7 @@ status_case() {   # status_case PROGRAM EXPECTED
         2>"$tmp/err" || { bad status "peers.py failed with $1: $(tail -n 1 "$tmp/err")"; return; }
     f="$tmp/out/peers-tiny.tsv"
     # 2 labels (cgal_jet2, cgal_jet3) x 2 quantities, each with the status and "-" for rms
-    n=$(awk -F'\t' -v want="$2" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    n=$(awk -F'\t' -v want="$2" '/^# provenance: commit / { prov++; next } !hd++ { for (i = 1; i <= NF; i++) c[$i] = i; next }
         $c["status"] == want && $c["rms"] == "-" && $c["seconds"] == "-" && $c["surface"] == "torus" { n++ }
         END { print n + 0 }' "$f")
     [ "$n" = 4 ] || { bad status "$1: expected 4 rows '$2' without numbers, got $n"; cat "$f" >&2; return; }
@@ -99,10 +99,10 @@ EOF
     fake truth "exec python3 '$tmp/truth.py' \"\$@\""
     if $py run --harness "$harness" --work "$tmp/w" --out "$tmp/out" --peers cgal --cgal "$tmp/truth" \
            "$tmp/tiny.exp" 2>"$tmp/err"; then
-        n=$(awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+        n=$(awk -F'\t' '/^# provenance: commit / { prov++; next } !hd++ { for (i = 1; i <= NF; i++) c[$i] = i; next }
             $c["status"] == "ok" && $c["rms"] + 0 == 0 && $c["measured"] == 81 && $c["seconds"] + 0 == 1 { n++ }
-            END { print n + 0 }' "$tmp/out/peers-tiny.tsv")
-        [ "$n" = 4 ] && ok scored || { bad scored "expected 4 ok rows with rms 0, got $n"; cat "$tmp/out/peers-tiny.tsv" >&2; }
+            END { print (prov == 1 ? n + 0 : "no provenance line") }' "$tmp/out/peers-tiny.tsv")
+        [ "$n" = 4 ] && ok scored || { bad scored "expected a provenance line and 4 ok rows with rms 0, got $n"; cat "$tmp/out/peers-tiny.tsv" >&2; }
     else
         bad scored "$(tail -n 1 "$tmp/err")"
     fi
@@ -251,7 +251,7 @@ EOF
 fake offset "exec python3 '$tmp/offset.py' \"\$@\""
 if $py run --harness "$harness" --work "$tmp/w2" --out "$tmp/out" --peers cgal --cgal "$tmp/offset" \
        "$tmp/two.exp" 2>"$tmp/err"; then
-    r=$(awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    r=$(awk -F'\t' '/^# provenance: commit / { prov++; next } !hd++ { for (i = 1; i <= NF; i++) c[$i] = i; next }
         { e = $c["estimator"] }
         $c["seed"] != "all" { n[e] += $c["measured"]; s[e] += $c["measured"] * $c["rms"]^2
                               if ($c["max"] + 0 > m[e] + 0) m[e] = $c["max"]; t[e] += $c["seconds"] / 2; next }
