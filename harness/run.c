@@ -10,6 +10,7 @@
  * "harness table" (table.c), so a cell's table and a direct run agree exactly.
  * Parsing is in study_parse.c, tables in table.c, orders in orders.c.            */
 #include "run.h"
+#include "dump.h"
 
 #include "mask.h"
 #include "metrics.h"
@@ -200,11 +201,17 @@ double run_vertex_estimate(int q, const est_out *o, size_t i)
 
 int run_is_dump(const run_exp *x, const char *spec)
 {
-    if (!x->dump[0])
+    int idx[DUMP_MAXSPEC], n = 0;
+    uint32_t mesh_n;
+    if (!x->dump[0] || dump_spec_list(x, x->path, idx, &n, &mesh_n))
         return 0;
     for (int i = 0; i < x->nspec; i++)
-        if (strcmp(x->spec_text[i], spec) == 0 || strcmp(x->spec[i].label, spec) == 0)
-            return strcmp(x->dump, x->spec_text[i]) == 0 || strcmp(x->dump, x->spec[i].label) == 0;
+        if (strcmp(x->spec_text[i], spec) == 0 || strcmp(x->spec[i].label, spec) == 0) {
+            for (int k = 0; k < n; k++)
+                if (idx[k] == i)
+                    return 1;
+            return 0;
+        }
     return 0;
 }
 
@@ -688,14 +695,19 @@ static int study_run(const run_exp *x, const char *only, const run_cell_sinks *c
             src[k] = (run_cell_src){"a temporary store", st.tmp[k], st.secs[k], st.threads};
         }
         rc = run_rows_from_stores(x, st.nsel, src, rs->rows, x->hist_bins > 0 ? rs->hist : NULL, NULL);
-        /* The vertex dump from the dump spec's store, as "harness dump" writes it. */
-        for (int k = 0; k < st.nsel && !rc && rs->vtx; k++) {
-            if (!run_is_dump(x, x->spec_text[st.sel[k]]))
+        /* The vertex dump of the dump key's first spec on its mesh (mesh=N, default
+         * 1), from that spec's store, as "harness dump --mesh N" writes it.       */
+        int didx[DUMP_MAXSPEC], nd = 0;
+        uint32_t dmesh = 1;
+        if (!rc && rs->vtx && x->dump[0])
+            rc = dump_spec_list(x, x->path, didx, &nd, &dmesh);
+        for (int k = 0; k < st.nsel && !rc && rs->vtx && nd > 0; k++) {
+            if (st.sel[k] != didx[0])
                 continue;
             store_reader r;
             rewind(st.tmp[k]);
             if (!(rc = store_open_fp(&r, st.tmp[k], "a temporary store")))
-                rc = store_write_dump(rs->vtx, &r, 1, x, x->cache_dir[0] ? x->cache_dir : NULL);
+                rc = store_write_dump(rs->vtx, &r, dmesh, x, x->cache_dir[0] ? x->cache_dir : NULL);
             break;
         }
     }

@@ -26,10 +26,12 @@
  *   threads    = 0                        OpenMP threads (0: all)
  *   histogram  = -0.5 0.5 41              per-estimator histograms of the estimates
  *                                         of the first quantity (lo hi bins)
- *   dump       = tangent@normal_max       the mesh figure draws that estimator's
- *                                         per-face corners x y z error interior (first
- *                                         mesh of the study; CELL.vtx, written from the
- *                                         cell's store by "harness dump", dump.c)
+ *   dump       = tangent@normal_max cotan_mixed mesh=3
+ *                                         the mesh picture draws each listed spec's
+ *                                         per-face corners x y z error interior on mesh
+ *                                         N of the study (default 1; dump.h; CELL.vtx,
+ *                                         written from the cell's store by "harness
+ *                                         dump", dump.c), one panel per spec
  *   layout     = long | summary | histogram   (see below)
  *   measure    = complete                 interior | complete (default) | common: the
  *                                         vertices a table compares (docs/studies.md)
@@ -139,8 +141,9 @@ int run_parse_text(const char *name, const char *text, run_exp *x);
  * per-vertex stores go to temporary files and the long rows (with header)
  * computed from them (run_rows_from_stores, spec by spec in the study's order, as
  * "harness table" writes them) to sk->rows; histograms (when the study asks for
- * them) to sk->hist; the vertex dump of the spec named by key dump (first mesh),
- * from its store as "harness dump" writes it (dump.c), to sk->vtx (NULL: none).  progress: print one line per mesh to stderr.                    */
+ * them) to sk->hist; the vertex dump of the first spec of key dump on its mesh
+ * (mesh=N, default 1), from its store as "harness dump" writes it (dump.c), to
+ * sk->vtx (NULL: none).  progress: print one line per mesh to stderr.                    */
 int run_study(const run_exp *x, const char *only, const run_sinks *sk, int progress);
 
 /* Progress of a study, reported to a run_monitor: mesh() once each mesh is sampled,

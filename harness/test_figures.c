@@ -210,8 +210,13 @@ static void test_dump_key(void)
     uint32_t m = 0;
     CHECK(dump_spec_list(&x, "k.exp", idx, &n, &m) == HX_OK);
     CHECK(n == 2 && idx[0] == 1 && idx[1] == 0 && m == 2);
+    /* run_is_dump (run_study's dump): every listed spec, by its text or label */
+    CHECK(run_is_dump(&x, "cotan_mixed") && run_is_dump(&x, "tangent") && run_is_dump(&x, "tangent@exact"));
     CHECK(run_parse_text("k.exp", "surface = torus\nh = 0.5\nestimators = tangent\ndump = tangent\n", &x) == HX_OK);
     CHECK(dump_spec_list(&x, "k.exp", idx, &n, &m) == HX_OK && n == 1 && idx[0] == 0 && m == 1);
+    CHECK(run_is_dump(&x, "tangent"));
+    CHECK(run_parse_text("k.exp", "surface = torus\nh = 0.5\nestimators = tangent cotan_mixed\n", &x) == HX_OK);
+    CHECK(!run_is_dump(&x, "tangent") && !run_is_dump(&x, "cotan_mixed"));
     dump_refused("tangnet", "did you mean tangent");
     dump_refused("tangent jet3", "'jet3' is not one of the study's estimators (tangent@exact cotan_mixed)");
     dump_refused("tangent tangent@exact", "twice");
