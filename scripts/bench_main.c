@@ -1014,8 +1014,13 @@ static void summary(FILE *fp, int T)
             nmax = rows[i].nv;
     if (nmax < 1000000)
         return;
-    fprintf(fp, "memory of a 1e7-vertex study (%zu vertices measured; model: mesh + rings + truth + outputs + "
-                "errors; rss: peak while it ran; target < 2 GB):\n", nmax);
+    /* The bench's own arrays (it keeps a whole-mesh truth and error arrays to score
+     * every run) and its process peak, scaled to 1e7 vertices: a guide to the
+     * bench's footprint, not a study's.  A study streams its truth and errors
+     * (harness/run.c), and its peak at 1e7 vertices is what "make bench-memory"
+     * measures against issue 16's targets, so no pass/fail here.                 */
+    fprintf(fp, "memory of this bench at 1e7 vertices (%zu measured; its array model: mesh + rings + truth + "
+                "outputs + errors; rss: the process peak so far; a study's peak: make bench-memory):\n", nmax);
     static const char *const kinds[] = {"normal", "mean", "gauss", "tensor"};
     for (int k = 0; k < 4; k++) {
         double model = 0.0, rss = 0.0;
@@ -1030,16 +1035,9 @@ static void summary(FILE *fp, int T)
             }
         }
         if (model > 0.0)
-            fprintf(fp, "  %s %-7s model %.2f GB (%.0f bytes per vertex); largest rss %.2f GB (%s, %.0f bytes per "
-                        "vertex)\n", model * 1e7 < 2e9 && rss * 1e7 < 2e9 ? "PASS" : "MISS", kinds[k],
-                    model * 1e7 / 1e9, model, rss * 1e7 / 1e9, rname, rss);
+            fprintf(fp, "  %-7s model %.2f GB (%.0f bytes per vertex); process peak by then %.2f GB (at %s, %.0f "
+                        "bytes per vertex)\n", kinds[k], model * 1e7 / 1e9, model, rss * 1e7 / 1e9, rname, rss);
     }
-    for (int i = 0; i < nrows; i++)
-        if (rows[i].nv == nmax && rows[i].threads == 1 && isfinite(rows[i].bytes_rss) &&
-            rows[i].bytes_rss * 1e7 >= 2e9)
-            fprintf(fp, "  over 2 GB: %-20s rss %.0f bytes per vertex, model %.0f: %.0f bytes per vertex of "
-                        "its own scratch\n", rows[i].name, rows[i].bytes_rss, rows[i].bytes_model,
-                    rows[i].bytes_rss - rows[i].bytes_model);
 }
 
 /* Read the rows of a table written by bench (for --summary); HX_OK or HX_EIO/EINVAL. */
