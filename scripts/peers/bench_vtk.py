@@ -47,19 +47,7 @@ def main():
         fail("python3-vtk9 is not installed (apt-get install python3-vtk9)")
     import vtk_curv
     pts, faces = vtk_curv.read_off(sys.argv[1])
-    points = vtk.vtkPoints()
-    points.SetDataTypeToDouble()
-    points.SetNumberOfPoints(len(pts))
-    for i, p in enumerate(pts):
-        points.SetPoint(i, p)
-    cells = vtk.vtkCellArray()
-    for tri in faces:
-        cells.InsertNextCell(3)
-        for v in tri:
-            cells.InsertCellPoint(v)
-    poly = vtk.vtkPolyData()
-    poly.SetPoints(points)
-    poly.SetPolys(cells)
+    poly = vtk_curv.build_polydata(vtk, pts, faces)
 
     values, times = {}, []
     for name, setter in (("vtk_H", "SetCurvatureTypeToMean"), ("vtk_K", "SetCurvatureTypeToGaussian")):

@@ -67,15 +67,8 @@ def read_off(path):
     return pts, faces
 
 
-def main():
-    if len(sys.argv) != 4:
-        sys.stderr.write("usage: vtk_curv.py IN.off OUT.tsv TIMES.tsv\n")
-        sys.exit(2)
-    try:
-        import vtk
-    except ImportError:
-        fail("python3-vtk9 is not installed (apt-get install python3-vtk9)")
-    pts, faces = read_off(sys.argv[1])
+def build_polydata(vtk, pts, faces):
+    """The vtkPolyData of an OFF's points (doubles, as read) and triangles."""
     points = vtk.vtkPoints()
     points.SetDataTypeToDouble()
     points.SetNumberOfPoints(len(pts))
@@ -89,6 +82,19 @@ def main():
     poly = vtk.vtkPolyData()
     poly.SetPoints(points)
     poly.SetPolys(cells)
+    return poly
+
+
+def main():
+    if len(sys.argv) != 4:
+        sys.stderr.write("usage: vtk_curv.py IN.off OUT.tsv TIMES.tsv\n")
+        sys.exit(2)
+    try:
+        import vtk
+    except ImportError:
+        fail("python3-vtk9 is not installed (apt-get install python3-vtk9)")
+    pts, faces = read_off(sys.argv[1])
+    poly = build_polydata(vtk, pts, faces)
 
     values, times = {}, {}
     for name, setter in (("vtk_H", "SetCurvatureTypeToMean"), ("vtk_K", "SetCurvatureTypeToGaussian")):
