@@ -7,7 +7,7 @@
                        [--cgal PROGRAM] [--figure OUT.png] [--surfaces expgraph,torus]
                        [--vertices N] [--runs R] [--peers cgal,vtk,meshlab]
                        [--if-installed] [--keep]
-    bench_peers.py meshlab IN.off OUTDIR RUNS     (MeshLab's part, under xvfb-run)
+    bench_peers.py meshlab IN.off OUTDIR RUNS     (MeshLab's part, under run's Xvfb)
 
 run: for each surface (default the perturbed exp graph and the torus, rho = 0.3,
 seed 1, grid sampler, h = sqrt(A / N) with A the parameter area: 12 for the exp
@@ -200,11 +200,10 @@ def peer_vtk(opts, off, nv, work, R):
 
 def peer_meshlab(opts, off, nv, work, R):
     ml = shutil.which(os.environ.get("MESHLABSERVER", "meshlabserver")) if not os.environ.get("HX_NO_PEERS") else None
-    xr = shutil.which("xvfb-run")
-    if not ml or not (xr or "DISPLAY" in os.environ):
-        raise peers.PeerError("missing", "meshlab or xvfb not installed")
-    cmd = ([xr, "-a"] if "DISPLAY" not in os.environ else []) + \
-        [sys.executable, os.path.abspath(__file__), "meshlab", off, work, str(R)]
+    if not ml:
+        raise peers.PeerError("missing", "meshlab not installed")
+    peers.start_xvfb()   # one X server for every MeshLab run of this process (peers.py)
+    cmd = [sys.executable, os.path.abspath(__file__), "meshlab", off, work, str(R)]
     peers.run_peer(cmd, "meshlab")
     v1 = os.path.join(work, "meshlab-1.tsv")
     v2 = os.path.join(work, "meshlab-2.tsv")
@@ -551,6 +550,8 @@ def cmd_run(argv):
             fail("--peers: %s is not one of cgal, vtk, meshlab" % p)
     if opts["figure"] and "expgraph" not in opts["surfaces"]:
         fail("--figure is of the exp graph: --surfaces must include expgraph")
+    # the peers' children killed and Xvfb stopped on SIGINT/SIGTERM/SIGHUP and at exit
+    peers.install_handlers()
     os.makedirs(opts["work"], exist_ok=True)
     t_start, load0 = time.time(), loadavg()
     rows, fig = [], []
