@@ -758,6 +758,7 @@ static int stdout_status(const char *cmd, int rc)
 int cli_main(int argc, char **argv)
 {
     hx_gsl_install();
+    hx_malloc_reuse();
     char list[256] = "";
     for (int i = 0; cmds[i].name; i++) {
         strncat(list, i ? " " : "", sizeof list - strlen(list) - 1);

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <stdint.h>
 #include <sys/mman.h>
+#include <malloc.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -186,6 +187,14 @@ void *hx_alloc(size_t n, size_t size, const char *what)
         }
     }
     return p;
+}
+
+void hx_malloc_reuse(void)
+{
+#if defined(__GLIBC__) && defined(M_MMAP_THRESHOLD) && defined(M_TRIM_THRESHOLD)
+    (void) mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    (void) mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
 }
 
 double hx_now(void)

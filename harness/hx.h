@@ -45,6 +45,17 @@ void *hx_alloc(size_t n, size_t size, const char *what);
 void *hx_calloc(size_t n, size_t size, const char *what);
 void *hx_realloc(void *p, size_t n, size_t size, const char *what);
 char *hx_strdup(const char *s, const char *what);
+/* Keep freed memory for reuse (called once at start-up by bin/harness and
+ * bin/bench).  A study frees and allocates the same few arrays for every size
+ * and seed; by default glibc gives freed blocks back to the system and takes
+ * them again, and the first touch of every 4 KB page then costs a page fault
+ * (about 10 us each on this kind of virtual machine: half of sampling and
+ * building a 1e5-vertex mesh).  With glibc this asks malloc to serve blocks up
+ * to 32 MB from its heap (mallopt M_MMAP_THRESHOLD) and to keep up to 512 MB
+ * of free heap instead of trimming it (M_TRIM_THRESHOLD), so a block is reused
+ * warm.  Larger blocks are still mapped and unmapped on their own, so the peak
+ * resident set of a large study does not change.  A no-op without glibc.       */
+void hx_malloc_reuse(void);
 
 /* Test hook HX_TEST_FAULT=SITE[:N] (environment, read once at start-up): the N-th
  * call of one site (every call without :N) fails, with errno ENOMEM for the site

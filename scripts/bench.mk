@@ -42,7 +42,11 @@
 # (madvise(MADV_HUGEPAGE) on large blocks).  On this VM a first touch of a 4 KB page
 # costs about 10 us (0.4 us per 4 KB with 2 MB pages), which made page faults half
 # of the time of sampling a mesh.  make bench BENCH_ENV= measures without it; the
-# table header records the setting.
+# table header records the setting.  Both programs also keep freed blocks of up to
+# 32 MB for reuse (hx_malloc_reuse, harness/hx.h), as a study reuses them across its
+# sizes and seeds: without that, sample+build at 1e5 vertices (blocks under the huge
+# page threshold, given back and faulted in again on every run) took 155 ns per
+# vertex against 95 at 1e6, and the fitted exponent over 1e5 .. 1e7 was 0.886.
 
 BENCH_FLAGS ?=
 BENCH_ENV   ?= GLIBC_TUNABLES=glibc.malloc.hugetlb=1

@@ -1274,6 +1274,7 @@ int main(int argc, char **argv)
     int wall_clock = 0;             /* --clock wall */
     int t1rep = 21, c;
     hx_gsl_install();
+    hx_malloc_reuse();
     while ((c = getopt_long(argc, argv, "o:h", opts, NULL)) != -1) {
         switch (c) {
         case 'o': output = optarg; break;
