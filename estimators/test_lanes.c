@@ -10,6 +10,10 @@
  *   tangent  H = sum_j w_j k_j / sum_j w_j,  w_j = tan a_{j-1} + tan a_j,
  *            tan a_j = |a_j x a_{j+1}| / <a_j, a_{j+1}>,  k_j = -2 <a_j, n> / |a_j|^2,
  *   normals  n = unit(sum over the fan's faces of term(a_j, a_{j+1})).
+ * normal_uniform and normal_angle run four vertices per step where the processor has
+ * AVX (harness/fan_quad.h; pairs for the vertices left over), normal_angle's angle
+ * being harness/fastmath.h's hx_atan2p (its own accuracy: group "fastmath"): the
+ * same comparison covers those lanes.
  * Meshes: a Delaunay mesh of the exp graph (valences 3 to 10 or so, so most vertex
  * pairs have different valences and the masked steps run), a perturbed grid with its
  * boundary (open fans, the scalar path for pairs with a boundary vertex), an
@@ -21,6 +25,7 @@
 #include "estimator.h"
 
 #include "../harness/fan.h"
+#include "../harness/fastmath.h"
 #include "../harness/hxtest.h"
 #include "../harness/samp.h"
 #include "../harness/test_util.h"
@@ -80,7 +85,7 @@ static vec3 ref_term(int kind, vec3 a, vec3 b)
         return v3_scale(c, 1.0 / sqrt(v3_dot(c, c)));
     default: {
         double s = sqrt(v3_dot(c, c));
-        return v3_scale(c, atan2(s, v3_dot(a, b)) / s);
+        return v3_scale(c, hx_atan2p(s, v3_dot(a, b)) * (1.0 / s));
     }
     }
 }
