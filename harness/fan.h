@@ -240,9 +240,11 @@ static inline vec3 v3x2_lane(v3x2 a, int l)
  * (the same bits as recomputing them; a TERM2 that does not read them costs
  * nothing, the compiler drops them).  TERM and TERM2 are function names (direct
  * calls, inlined).  OpenMP static schedule over the pairs; the results do not
- * depend on the thread count.  (Four lanes do not pay here: the normals need at
- * most one division per face, and gathering four fans' points costs more than the
- * divider saves: normal_max 18.6 against 15.6 ns per vertex with pairs.)         */
+ * depend on the thread count.  (Four lanes do not pay for the normals with at
+ * most one division per face: gathering four fans' points costs more than the
+ * divider saves, normal_max 18.6 against 15.6 ns per vertex with pairs.  They pay
+ * where a face costs a square root and a division (normal_uniform) or an
+ * arctangent (normal_angle): harness/fan_quad.h.)                                */
 #define FAN_NORMAL_PAIR(m, i, out, TERM, TERM2)                                                   \
     do {                                                                                          \
         const mesh *fl_m_ = (m);                                                                  \
