@@ -96,15 +96,12 @@ static void iccm_vertex(const void *ctx, void *scratch, size_t i)
     double H = (double) NAN, K = (double) NAN, k1 = (double) NAN, k2 = (double) NAN;
     vec3 d1 = v3((double) NAN, (double) NAN, (double) NAN);
     const int *r = m->ring + m->ring_off[i];
-    const int *rf = m->ring_face + m->ring_off[i];
-    int deg = mesh_ring_len(m, (size_t) i);
+    int deg = mesh_ring_len(m, (size_t) i), nfan = mesh_fan_faces(m, (size_t) i);
     vec3 P = v3_load(m->x + 3 * i), uP = v3_load(n + 3 * i);
     /* Sum the measures of the fan's faces (P, Q_j, Q_{j+1}). */
     iccm_sums s = {0};
     int nface = 0;
-    for (int j = 0; j < deg; j++) {
-        if (rf[j] < 0)
-            continue;
+    for (int j = 0; j < nfan; j++) {
         int qb = r[j], qc = r[(j + 1) % deg];
         iccm_face(P, v3_load(m->x + 3 * qb), v3_load(m->x + 3 * qc), uP,
                   v3_load(n + 3 * qb), v3_load(n + 3 * qc), &s);

@@ -24,9 +24,10 @@
  * Degenerate faces (zero area) get weight 0 and are skipped; a vertex without a
  * face of positive weight (isolated, non-manifold) gets NaN.  Boundary vertices use
  * the faces they have.
- * Cost: nothing is allocated (the per-face array of the first version cost a page
- * fault per 4 KB; the mesh's shared corner-area cache, 24 bytes per face, is not
- * used either, since the corner areas cost little beside the face's solve and the
+ * Cost: nothing is allocated but the mesh's ring faces (mesh_need_ring_faces, 4
+ * bytes per ring slot, the face of each fan slot; the per-face array of the first
+ * version cost a page fault per 4 KB; the mesh's shared corner-area cache, 24 bytes
+ * per face, is not used either, since the corner areas cost little beside the face's solve and the
  * cache made rusinkiewicz the largest study at 1e7 vertices); each face tensor is computed at its corners as they are visited,
  * with a small per-thread cache (the vertex loop's scratch, harness/vloop.h) that saves the recomputation for the
  * neighbour visited next (a third of the faces on grids; a hit gives the same bits),
@@ -149,6 +150,7 @@ static void rz_face(const mesh *m, const double *n, size_t t, rz_face_t *F)
 typedef struct {
     const mesh *m;
     const double *n;
+    const int *ring_face;           /* mesh_need_ring_faces */
     est_out *out;
 } rz_ctx;
 
@@ -186,7 +188,7 @@ static void rz_vertex(const void *ctx, void *scratch, size_t i)
     }
     vec3 nv = v3_load(n + 3 * i), up, vp;
     t2_frame(nv, &up, &vp);
-    const int *rf = m->ring_face + m->ring_off[i];
+    const int *rf = cx->ring_face + m->ring_off[i];
     double s00 = 0.0, s01 = 0.0, s11 = 0.0, wsum = 0.0;
     for (int j = 0; j < deg; j++) {
         if (rf[j] < 0)
@@ -230,7 +232,10 @@ static void rz_vertex(const void *ctx, void *scratch, size_t i)
 static int rusinkiewicz_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
-    rz_ctx c = {m, n, out};
+    const int *rf = mesh_need_ring_faces(m);
+    if (!rf)
+        return HX_ENOMEM;
+    rz_ctx c = {m, n, rf, out};
     int status;
     VLOOP_RUN(status, m, &c, &rz_scratch, rz_vertex);
     return status;

@@ -99,13 +99,10 @@ int fit_ring2(fit_work *w, size_t i) { return fit_rings(w, i, 2); }
 vec3 fit_area_normal(const mesh *m, size_t i)
 {
     const int *r = m->ring + m->ring_off[i];
-    const int *rf = m->ring_face + m->ring_off[i];
-    int deg = mesh_ring_len(m, i);
+    int deg = mesh_ring_len(m, i), nface = mesh_fan_faces(m, i);
     vec3 P = v3_load(m->x + 3 * i), N = v3(0.0, 0.0, 0.0);
     /* Sum of face cross products (twice the area-weighted normal). */
-    for (int j = 0; j < deg; j++) {
-        if (rf[j] < 0)
-            continue;
+    for (int j = 0; j < nface; j++) {
         vec3 a = v3_sub(v3_load(m->x + 3 * r[j]), P);
         vec3 b = v3_sub(v3_load(m->x + 3 * r[(j + 1) % deg]), P);
         N = v3_add(N, v3_cross(a, b));

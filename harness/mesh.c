@@ -10,10 +10,16 @@
  * comparisons for a closed fan), with m bounded in practice; total work
  * O(nv + nf).
  *
+ * The rings are written over the incidence lists (one int array, no second one),
+ * and the face of each ring slot is not stored with them: mesh_need_ring_faces and
+ * mesh_need_ring_corners find it when asked (each face, at each corner v with next
+ * corner a, is the face of the slot of v's ring holding a), O(nf x valence).
+ *
  * Derived quantities (mesh.h, mesh_need_*): a block allocated on the first request,
  * each array inside it on its own first request, filled serially in face or ring
  * order under the OpenMP critical section "mesh_derived"; the formulas are in
- * mesh.h (mixed area: Meyer, Desbrun, Schroeder, Barr 2003, Fig. 4).          */
+ * mesh.h (mixed area: Meyer, Desbrun, Schroeder, Barr 2003, Fig. 4; summed in ring
+ * order from corner areas recomputed per ring slot, not from a cache).        */
 #include "mesh.h"
 
 #include "hx.h"
@@ -49,6 +55,8 @@ struct mesh_derived {
     double *corner_area;  /* 3 nf */
     double *mixed_area;   /* nv */
     double *bary_area;    /* nv */
+    int *ring_face;       /* ring_off[nv] */
+    unsigned char *ring_corner; /* ring_off[nv] */
     unsigned fills;
 };
 
@@ -61,6 +69,8 @@ static void derived_free(struct mesh_derived *d)
     free(d->corner_area);
     free(d->mixed_area);
     free(d->bary_area);
+    free(d->ring_face);
+    free(d->ring_corner);
     free(d);
 }
 
@@ -70,9 +80,8 @@ void mesh_drop_derived(mesh *m)
     m->derived = NULL;
     free(m->ring_off);
     free(m->ring);
-    free(m->ring_face);
     free(m->vflag);
-    m->ring_off = m->ring = m->ring_face = NULL;
+    m->ring_off = m->ring = NULL;
     m->vflag = NULL;
     m->max_valence = 0;
 }
@@ -111,33 +120,34 @@ int mesh_need_rings(mesh *m)
     if (nv > (size_t) 0x7fffffff || 3 * nf + nv > (size_t) 0x7fffffff)
         HX_ERROR(HX_EINVAL, "mesh too large: %zu vertices, %zu faces (at most 2^31 - 1 indices)", nv, nf);
 
-    /* Memory: the ring faces are written over the incidence lists they are made
-     * from, and the incidence offsets become the ring offsets, so building takes
-     * 8 bytes per ring slot (about 57 per vertex on a grid) and 4 per vertex
-     * beside the mesh, not 12 and 12 (the incidence as a separate array).        */
+    /* Memory: the rings are written over the incidence lists they are made from,
+     * and the incidence offsets become the ring offsets, so building takes 4 bytes
+     * per ring slot (3 nf + nv of them before step 4, about 28 per vertex on a
+     * grid) and 4 + 1 per vertex beside the mesh: no second array.  The face of
+     * each ring slot is not kept (mesh_need_ring_faces finds it when asked).      */
     /* Step 1: vertex-to-face incidence in compressed form: the faces of vertex i are
-     * fidx[foff[i] .. foff[i+1]-1] in increasing order, fidx = rf + nv (the room
+     * fidx[foff[i] .. foff[i+1]-1] in increasing order, fidx = rg + nv (the room
      * before it takes the extra slot of each open fan, step 3).                  */
     int *foff = calloc(nv + 1, sizeof(int));
-    int *rf = hx_alloc(3 * nf + nv, sizeof(int), "ring faces");
-    if (!foff || !rf) {
+    int *rg = hx_alloc(3 * nf + nv, sizeof(int), "rings");
+    if (!foff || !rg) {
         free(foff);
-        free(rf);
+        free(rg);
         HX_ERROR(HX_ENOMEM, "out of memory building one-rings of %zu vertices", nv);
     }
-    int *fidx = rf + nv;
+    int *fidx = rg + nv;
     for (size_t t = 0; t < nf; t++) {
         const int *ft = m->f + 3 * t;
         for (int c = 0; c < 3; c++) {
             if (ft[c] < 0 || (size_t) ft[c] >= nv) {
                 free(foff);
-                free(rf);
+                free(rg);
                 HX_ERROR(HX_EINVAL, "face %zu uses vertex %d, mesh has %zu vertices", t, ft[c], nv);
             }
         }
         if (ft[0] == ft[1] || ft[1] == ft[2] || ft[0] == ft[2]) {
             free(foff);
-            free(rf);
+            free(rg);
             HX_ERROR(HX_EINVAL, "face %zu repeats a vertex (%d %d %d)", t, ft[0], ft[1], ft[2]);
         }
         foff[ft[0] + 1]++;
@@ -159,35 +169,32 @@ int mesh_need_rings(mesh *m)
         foff[i] = foff[i - 1];
     foff[0] = 0;
 
-    /* Step 2: ring storage; an open fan has one slot more than faces. */
-    m->ring = hx_alloc(3 * nf + nv, sizeof(int), "rings");
+    /* Step 2: flags and the fan scratch (the links of one vertex). */
     m->vflag = hx_alloc(nv, 1, "vertex flags");
     int *a = hx_alloc((size_t) maxdeg + 1, sizeof(int), "fan scratch");
     int *b = hx_alloc((size_t) maxdeg + 1, sizeof(int), "fan scratch");
     int *used = hx_alloc((size_t) maxdeg + 1, sizeof(int), "fan scratch");
-    int *fis = hx_alloc((size_t) maxdeg + 1, sizeof(int), "fan scratch");
-    if (!m->ring || !m->vflag || !a || !b || !used || !fis) {
+    if (!m->vflag || !a || !b || !used) {
         free(foff);
-        free(rf);
+        free(rg);
         free(a);
         free(b);
         free(used);
-        free(fis);
         mesh_drop_derived(m);
         return HX_ENOMEM;
     }
 
     /* Step 3: chain each vertex's links a -> b into an ordered fan.  Vertex i's
-     * incidence list is copied (fis) before its fan is written at pos <= foff[i]
-     * + i (one extra slot per earlier open fan), which ends at or before
-     * foff[i+1] + i + 1 <= nv + foff[i+1], where the next list starts; foff[i]
-     * is read before it is overwritten with ring_off[i] = pos.                   */
+     * links are read from its incidence list (all of it, into a and b) before
+     * its fan is written at pos <= foff[i] + i (one extra slot per earlier open
+     * fan), which ends at or before foff[i+1] + i + 1 <= nv + foff[i+1], where
+     * the next list starts; foff[i] is read before it is overwritten with
+     * ring_off[i] = pos.                                                         */
     int pos = 0, maxval = 0;
     for (size_t i = 0; i < nv; i++) {
         int deg = foff[i + 1] - foff[i];
-        memcpy(fis, fidx + foff[i], (size_t) deg * sizeof(int));
+        const int *fi = fidx + foff[i];
         foff[i] = pos;
-        const int *fi = fis;
         if (deg == 0) {
             m->vflag[i] = MESH_ISOLATED;
             continue;
@@ -205,7 +212,7 @@ int mesh_need_rings(mesh *m)
          * (the first link whose b is this one's a) from link 0.  A fan that is not
          * one chain (two links with the same a or b, or several components) leaves
          * a link unvisited, so the count test below flags it.                    */
-        int *r = m->ring + pos, *rfp = rf + pos;
+        int *r = rg + pos;
         int start = 0, open = 0, count = 0, k = 0, bad = 0;
         for (int pass = 0; pass < 2; pass++) {
             for (int l = 0; l < deg; l++)
@@ -215,14 +222,10 @@ int mesh_need_rings(mesh *m)
             open = 0;
             while (k >= 0 && !used[k]) {
                 used[k] = 1;
-                r[count] = a[k];
-                rfp[count] = fi[k];
-                count++;
+                r[count++] = a[k];
                 int next = fan_find(a, deg, b[k]);
                 if (next < 0) { /* open end: b[k] closes the fan */
-                    r[count] = b[k];
-                    rfp[count] = -1;
-                    count++;
+                    r[count++] = b[k];
                     open = 1;
                 }
                 k = next;
@@ -256,22 +259,18 @@ int mesh_need_rings(mesh *m)
     }
     foff[nv] = pos;
     m->ring_off = foff;
-    m->ring_face = rf;
+    m->ring = rg;
     m->max_valence = maxval;
-    /* Step 4: give back the slots that closed fans did not use (one per interior
-     * vertex, 8 bytes per vertex); on failure keep the larger blocks.            */
+    /* Step 4: give back the slots the rings did not use (the incidence had one
+     * more per interior vertex: 4 bytes per vertex); on failure keep the block.  */
     if (pos > 0) {
         int *rs = realloc(m->ring, (size_t) pos * sizeof(int));
         if (rs)
             m->ring = rs;
-        int *rfs = realloc(m->ring_face, (size_t) pos * sizeof(int));
-        if (rfs)
-            m->ring_face = rfs;
     }
     free(a);
     free(b);
     free(used);
-    free(fis);
     return HX_OK;
 }
 
@@ -318,7 +317,7 @@ static inline double face_area_of(const mesh *m, size_t t)
     return 0.5 * v3_norm(v3_cross(v3_sub(p1, p0), v3_sub(p2, p0)));
 }
 
-static double *fill_face_area(mesh *m, struct mesh_derived *d)
+static void *fill_face_area(mesh *m, struct mesh_derived *d)
 {
     if (d->face_area)
         return d->face_area;
@@ -331,7 +330,7 @@ static double *fill_face_area(mesh *m, struct mesh_derived *d)
     return d->face_area = a;
 }
 
-static double *fill_face_normal(mesh *m, struct mesh_derived *d)
+static void *fill_face_normal(mesh *m, struct mesh_derived *d)
 {
     if (d->face_normal)
         return d->face_normal;
@@ -349,12 +348,17 @@ static double *fill_face_normal(mesh *m, struct mesh_derived *d)
     return d->face_normal = nrm;
 }
 
-/* Corner mixed areas of face t into wt[3] (mesh.h; the expressions of the per-face
- * weights estimators/rusinkiewicz.c used before this cache, to the bit). */
-void mesh_corner_areas(const mesh *m, size_t t, double wt[3])
+/* Corner mixed areas of the face (x0, x1, x2) into wt[3] (mesh.h; the expressions
+ * of the per-face weights estimators/rusinkiewicz.c used before this cache, to the
+ * bit).  mesh_corner_areas and the mixed area both call it with the corners in the
+ * face's stored order, so they give the same bits.                               */
+/* The body of mesh_corner_areas_xyz on loaded corners (inlined into the mixed-area
+ * fill, which passes its corners in registers).                                  */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void corner_areas_v(vec3 p0, vec3 p1, vec3 p2, double wt[3])
 {
-    const int *ft = m->f + 3 * t;
-    vec3 p0 = v3_load(m->x + 3 * ft[0]), p1 = v3_load(m->x + 3 * ft[1]), p2 = v3_load(m->x + 3 * ft[2]);
     /* Edges E_k from corner k to corner k + 1. */
     vec3 E0 = v3_sub(p1, p0), E1 = v3_sub(p2, p1), E2 = v3_sub(p0, p2);
     double twice = v3_norm(v3_cross(E0, v3_sub(p2, p0)));
@@ -382,7 +386,18 @@ void mesh_corner_areas(const mesh *m, size_t t, double wt[3])
         wt[0] = wt[1] = wt[2] = 0.0;
 }
 
-static double *fill_corner_area(mesh *m, struct mesh_derived *d)
+void mesh_corner_areas_xyz(const double *x0, const double *x1, const double *x2, double wt[3])
+{
+    corner_areas_v(v3_load(x0), v3_load(x1), v3_load(x2), wt);
+}
+
+void mesh_corner_areas(const mesh *m, size_t t, double wt[3])
+{
+    const int *ft = m->f + 3 * t;
+    mesh_corner_areas_xyz(m->x + 3 * ft[0], m->x + 3 * ft[1], m->x + 3 * ft[2], wt);
+}
+
+static void *fill_corner_area(mesh *m, struct mesh_derived *d)
 {
     if (d->corner_area)
         return d->corner_area;
@@ -395,7 +410,84 @@ static double *fill_corner_area(mesh *m, struct mesh_derived *d)
     return d->corner_area = w;
 }
 
-static double *fill_mixed_area(mesh *m, struct mesh_derived *d)
+/* The slot j of vertex v's ring with ring[j] == a, or -1 (a face slot when the
+ * fan has a face (v, a, .)).  Ring entries of a fan are distinct.               */
+static inline int ring_slot_of(const mesh *m, int v, int a)
+{
+    const int *r = m->ring + m->ring_off[v];
+    int deg = m->ring_off[v + 1] - m->ring_off[v];
+    for (int j = 0; j < deg; j++)
+        if (r[j] == a)
+            return j;
+    return -1;
+}
+
+/* Ring faces and corners: every slot "no face" first, then each face t, at each
+ * corner c, writes itself (and c) into the slot of v = f[3t+c] whose ring entry is
+ * a = f[3t+(c+1)%3]: the face is (v, Q_j, Q_{j+1}) = (v, a, f[3t+(c+2)%3]), so it
+ * is the face of slot j (the chain of mesh_need_rings links a to the next corner).
+ * The last slot of an open fan (its end, from which no link starts) and the faces
+ * of a non-manifold vertex (no ring) are left as they are.  No temporaries;
+ * O(nf x valence).                                                               */
+static void *fill_ring_face(mesh *m, struct mesh_derived *d)
+{
+    if (d->ring_face)
+        return d->ring_face;
+    if (!m->ring_off) {
+        HX_REPORT(HX_EINVAL, "ring faces asked for before the mesh's rings were built");
+        return NULL;
+    }
+    size_t ns = (size_t) m->ring_off[m->nv];
+    int *rf = hx_alloc(ns ? ns : 1, sizeof *rf, "ring faces");
+    if (!rf)
+        return NULL;
+    for (size_t j = 0; j < ns; j++)
+        rf[j] = -1;
+    for (size_t t = 0; t < m->nf; t++) {
+        const int *ft = m->f + 3 * t;
+        for (int c = 0; c < 3; c++) {
+            int j = ring_slot_of(m, ft[c], ft[(c + 1) % 3]);
+            if (j >= 0)
+                rf[m->ring_off[ft[c]] + j] = (int) t;
+        }
+    }
+    d->fills++;
+    return d->ring_face = rf;
+}
+
+static void *fill_ring_corner(mesh *m, struct mesh_derived *d)
+{
+    if (d->ring_corner)
+        return d->ring_corner;
+    if (!m->ring_off) {
+        HX_REPORT(HX_EINVAL, "ring corners asked for before the mesh's rings were built");
+        return NULL;
+    }
+    size_t ns = (size_t) m->ring_off[m->nv];
+    unsigned char *rc = hx_alloc(ns ? ns : 1, 1, "ring corners");
+    if (!rc)
+        return NULL;
+    memset(rc, MESH_NO_CORNER, ns);
+    for (size_t t = 0; t < m->nf; t++) {
+        const int *ft = m->f + 3 * t;
+        for (int c = 0; c < 3; c++) {
+            int j = ring_slot_of(m, ft[c], ft[(c + 1) % 3]);
+            if (j >= 0)
+                rc[m->ring_off[ft[c]] + j] = (unsigned char) c;
+        }
+    }
+    d->fills++;
+    return d->ring_corner = rc;
+}
+
+/* Mixed areas in ring order, without the corner-area cache: the face of slot j,
+ * (i, Q_j, Q_{j+1}), is stored with i at corner c (ring corners), Q_j at c + 1 and
+ * Q_{j+1} at c + 2, so its corner areas are computed from the positions in that
+ * order (the bits of mesh_corner_areas) and corner c's is added.  Each face is
+ * computed at each of its three corners (three times the work of the cache, 48
+ * bytes per vertex less; a table of recent faces to skip the repeats was slower
+ * than recomputing, 180 to 250 against 125 ns per vertex on a 3e6 grid).         */
+static void *fill_mixed_area(mesh *m, struct mesh_derived *d)
 {
     if (d->mixed_area)
         return d->mixed_area;
@@ -403,20 +495,39 @@ static double *fill_mixed_area(mesh *m, struct mesh_derived *d)
         HX_REPORT(HX_EINVAL, "mixed areas asked for before the mesh's rings were built");
         return NULL;
     }
-    const double *w = fill_corner_area(m, d);
-    double *a = w ? hx_alloc(m->nv ? m->nv : 1, sizeof *a, "mixed areas") : NULL;
+    const unsigned char *rc = fill_ring_corner(m, d);
+    double *a = rc ? hx_alloc(m->nv ? m->nv : 1, sizeof *a, "mixed areas") : NULL;
     if (!a)
         return NULL;
+    /* Face (i, Q_j, Q_j+1) is stored as (i, a, b), (b, i, a) or (a, b, i):
+     * corner c of i says which, and its corners go to corner_areas_v in that order
+     * (each ring point loaded once: Q_j+1 of one slot is Q_j of the next).         */
     for (size_t i = 0; i < m->nv; i++) {
-        const int *rf = m->ring_face + m->ring_off[i];
+        const int *r = m->ring + m->ring_off[i];
+        const unsigned char *ri = rc + m->ring_off[i];
         int deg = mesh_ring_len(m, i);
         double s = 0.0;
+        if (deg == 0) {
+            a[i] = s;
+            continue;
+        }
+        vec3 pi = v3_load(m->x + 3 * i), qa = v3_load(m->x + 3 * r[0]);
         for (int j = 0; j < deg; j++) {
-            if (rf[j] < 0)
+            vec3 qb = v3_load(m->x + 3 * r[j + 1 < deg ? j + 1 : 0]);
+            int c = ri[j];
+            if (c == MESH_NO_CORNER) {
+                qa = qb;
                 continue; /* past the last face of an open fan */
-            const int *ft = m->f + 3 * rf[j];
-            int c = ft[0] == (int) i ? 0 : ft[1] == (int) i ? 1 : 2;
-            s += w[3 * rf[j] + c];
+            }
+            /* Selections, not a branch per rotation (the rotations of a fan's
+             * faces follow no pattern a branch predictor could learn).         */
+            vec3 p0 = c == 0 ? pi : c == 1 ? qb : qa;
+            vec3 p1 = c == 0 ? qa : c == 1 ? pi : qb;
+            vec3 p2 = c == 0 ? qb : c == 1 ? qa : pi;
+            double wt[3];
+            corner_areas_v(p0, p1, p2, wt);
+            s += c == 0 ? wt[0] : c == 1 ? wt[1] : wt[2];
+            qa = qb;
         }
         a[i] = s;
     }
@@ -424,7 +535,7 @@ static double *fill_mixed_area(mesh *m, struct mesh_derived *d)
     return d->mixed_area = a;
 }
 
-static double *fill_bary_area(mesh *m, struct mesh_derived *d)
+static void *fill_bary_area(mesh *m, struct mesh_derived *d)
 {
     if (d->bary_area)
         return d->bary_area;
@@ -446,15 +557,15 @@ static double *fill_bary_area(mesh *m, struct mesh_derived *d)
     return d->bary_area = a;
 }
 
-typedef double *(*derived_filler)(mesh *m, struct mesh_derived *d);
+typedef void *(*derived_filler)(mesh *m, struct mesh_derived *d);
 
 /* The array of one quantity: the block and the array made on first use.  The
  * const is cast away on purpose: the cache is logically part of the mesh, and every
  * mesh is allocated writable (mesh_alloc).                                        */
-static const double *derived_get(const mesh *cm, derived_filler fill)
+static const void *derived_get(const mesh *cm, derived_filler fill)
 {
     mesh *m = (mesh *) cm;
-    const double *r = NULL;
+    const void *r = NULL;
 #pragma omp critical(mesh_derived)
     {
         struct mesh_derived *d = derived_block(m);
@@ -469,6 +580,8 @@ const double *mesh_need_face_normal(const mesh *m) { return derived_get(m, fill_
 const double *mesh_need_corner_area(const mesh *m) { return derived_get(m, fill_corner_area); }
 const double *mesh_need_mixed_area(const mesh *m) { return derived_get(m, fill_mixed_area); }
 const double *mesh_need_bary_area(const mesh *m) { return derived_get(m, fill_bary_area); }
+const int *mesh_need_ring_faces(const mesh *m) { return derived_get(m, fill_ring_face); }
+const unsigned char *mesh_need_ring_corners(const mesh *m) { return derived_get(m, fill_ring_corner); }
 
 unsigned mesh_derived_fills(const mesh *m)
 {

@@ -11,12 +11,15 @@
  * ordered counter-clockwise seen from the normal side, so that (i, Q_j, Q_{j+1})
  * is a face of the mesh.  For an interior vertex the fan is closed: m = valence and
  * (i, Q_{m-1}, Q_0) is a face too.  For a boundary vertex the fan is open: Q_0 and
- * Q_{m-1} are its boundary neighbours and there are m - 1 faces.  ring_face gives
- * the face (i, Q_j, Q_{j+1}) at the same index (-1 for the last slot of an open fan).
- * vflag[i] is 0 for an interior vertex, else a combination of MESH_BOUNDARY,
+ * Q_{m-1} are its boundary neighbours and there are m - 1 faces (mesh_fan_faces).
+ * The face (i, Q_j, Q_{j+1}) of each slot is not stored with the rings (24 bytes
+ * per vertex): mesh_need_ring_faces and mesh_need_ring_corners below give it when
+ * asked.  vflag[i] is 0 for an interior vertex, else a combination of MESH_BOUNDARY,
  * MESH_NONMANIFOLD (fan is not a single closed or open chain; its ring is empty)
  * and MESH_ISOLATED (no faces).  Error metrics use only vflag == 0 vertices.
- * Built in O(nv + nf).                                                            */
+ * Built in O(nv + nf), in place: the rings are written over the vertex-to-face
+ * incidence they are made from (4 bytes per ring slot, 3 nf + nv slots before the
+ * unused ones are given back).                                                   */
 #ifndef MESH_H
 #define MESH_H
 
@@ -32,7 +35,6 @@ typedef struct {
     /* derived by mesh_need_rings */
     int *ring_off;      /* nv + 1 */
     int *ring;          /* ring_off[nv] neighbour indices */
-    int *ring_face;     /* ring_off[nv] face indices, -1 past the last face of an open fan */
     unsigned char *vflag; /* nv */
     int max_valence;    /* largest ring length */
     /* derived by the mesh_need_* quantity functions below, NULL until one is asked */
@@ -44,7 +46,7 @@ typedef struct {
 mesh *mesh_alloc(size_t nv, size_t nf, int with_uv);
 void mesh_free(mesh *m);             /* NULL is a no-op */
 
-/* Build one-rings, face links and vertex flags (idempotent).  HX_OK, HX_ENOMEM,
+/* Build one-rings and vertex flags (idempotent).  HX_OK, HX_ENOMEM,
  * or HX_EINVAL for a face with an index out of range or a repeated vertex.   */
 int mesh_need_rings(mesh *m);
 /* Drop derived data (after positions or faces changed). */
@@ -72,20 +74,35 @@ void mesh_drop_quantities(mesh *m);
  *               zero-area face
  *   mixed_area  nv      sum of the corner areas of a vertex's fan faces, in ring
  *               order (needs rings; 0 for isolated and non-manifold vertices;
- *               boundary vertices sum the faces they have)
+ *               boundary vertices sum the faces they have); each face's corner
+ *               areas are recomputed from its corners in stored order (ring
+ *               corners), so the values are corner_area's to the bit
  *   bary_area   nv      sum over the vertex's faces of face_area / 3, in face order
  * Bytes per vertex once asked (nf ~ 2 nv on a closed mesh): 16, 48, 48, 8, 8;
- * mixed_area keeps the corner areas it sums (56 in all), bary_area computes the
- * face areas it sums without keeping them (unless asked for themselves: 8).    */
+ * mixed_area keeps the ring corners it reads (6 more, 14 in all), not the corner
+ * areas; bary_area computes the face areas it sums without keeping them (unless
+ * asked for themselves: 8).
+ * Ring slots (ring_off[nv] entries, needs rings; about 6 per vertex on a grid):
+ *   ring_faces   int   the face (i, Q_j, Q_{j+1}) of slot j of vertex i's ring, -1
+ *                      for the last slot of an open fan (24 bytes per vertex)
+ *   ring_corners byte  the corner c (0, 1, 2) of that face where i is stored,
+ *                      f[3 t + c] = i, f[3 t + (c+1) % 3] = Q_j; MESH_NO_CORNER for
+ *                      the last slot of an open fan (6 bytes per vertex)
+ * Both are found without temporaries, in O(nf x valence).                       */
 const double *mesh_need_face_area(const mesh *m);
 const double *mesh_need_face_normal(const mesh *m);
 const double *mesh_need_corner_area(const mesh *m);
 const double *mesh_need_mixed_area(const mesh *m);
 const double *mesh_need_bary_area(const mesh *m);
+enum { MESH_NO_CORNER = 255 };
+const int *mesh_need_ring_faces(const mesh *m);
+const unsigned char *mesh_need_ring_corners(const mesh *m);
 /* The corner areas of face t alone (corner_area's three values for it, to the
  * bit), for a caller that computes them where it uses them instead of keeping
  * corner_area's 48 bytes per vertex.                                             */
 void mesh_corner_areas(const mesh *m, size_t t, double wt[3]);
+/* The same from the three corners' positions, in the face's stored order. */
+void mesh_corner_areas_xyz(const double *x0, const double *x1, const double *x2, double wt[3]);
 /* How many arrays the cache has computed since the mesh was made or last dropped
  * (each quantity counts once: the test of "computed once").                      */
 unsigned mesh_derived_fills(const mesh *m);
@@ -110,6 +127,14 @@ double mesh_corner_deg(const double *a, const double *b, const double *c);
 static inline int mesh_ring_len(const mesh *m, size_t i)
 {
     return m->ring_off[i + 1] - m->ring_off[i];
+}
+
+/* Number of faces of vertex i's fan: its slots 0 .. mesh_fan_faces - 1 are faces
+ * (i, Q_j, Q_{j+1}); an open fan's last slot is not (0 without a ring).          */
+static inline int mesh_fan_faces(const mesh *m, size_t i)
+{
+    int deg = mesh_ring_len(m, i);
+    return (m->vflag[i] & MESH_BOUNDARY) ? deg - 1 : deg;
 }
 
 #endif

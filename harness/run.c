@@ -98,8 +98,9 @@ int run_resample_mesh(const run_exp *x, uint32_t index, const char *cache_dir, m
 /* ---- running ---------------------------------------------------------------- */
 
 /* The memory model (docs/metrics.md, "Memory"): while an estimator runs, the
- * process holds the mesh (x, f, rings, ring faces, flags: about 101 bytes per
- * vertex on a grid), the estimator's outputs (8 to 56), the normal it takes (24,
+ * process holds the mesh (x, f, rings, flags: about 77 bytes per vertex on a
+ * grid; the mesh's shared quantities, mesh_need_*, only while an estimator that
+ * asks for them runs), the estimator's outputs (8 to 56), the normal it takes (24,
  * when one), the store record (flags, hop, smallest angle and the spec's flags:
  * 7) and the estimator's own scratch; nothing else is whole-mesh.  The truth is
  * evaluated once per mesh, in chunks; the exact normal is kept as an array only

@@ -48,17 +48,28 @@ static void test_rings(void)
     for (int j = 0; j < 6; j++)
         ok &= r[(j + 1) % 6] == r[j] % 6 + 1; /* successor of k is k+1 (6 -> 1) */
     CHECK(ok);
+    const int *rf = mesh_need_ring_faces(m);
+    const unsigned char *rc = mesh_need_ring_corners(m);
+    CHECK(rf && rc);
+    if (!rf || !rc) {
+        mesh_free(m);
+        return;
+    }
     for (int j = 0; j < 6; j++) {
-        int face = m->ring_face[m->ring_off[0] + j];
+        int face = rf[m->ring_off[0] + j];
         const int *fv = m->f + 3 * face;
         CHECK(fv[0] == 0 && fv[1] == r[j] && fv[2] == r[(j + 1) % 6]);
+        CHECK(rc[m->ring_off[0] + j] == 0);
     }
     /* Boundary vertex 1: faces (0,1,2) and (0,6,1): open fan 2, 0, 6. */
     CHECK(m->vflag[1] == MESH_BOUNDARY);
     CHECK(mesh_ring_len(m, 1) == 3);
     const int *r1 = m->ring + m->ring_off[1];
     CHECK(r1[0] == 2 && r1[1] == 0 && r1[2] == 6);
-    CHECK(m->ring_face[m->ring_off[1] + 2] == -1);
+    CHECK(rf[m->ring_off[1] + 2] == -1 && rc[m->ring_off[1] + 2] == MESH_NO_CORNER);
+    CHECK(mesh_fan_faces(m, 0) == 6 && mesh_fan_faces(m, 1) == 2);
+    /* Vertex 1 is stored at corner 1 of (0, 1, 2) and corner 2 of (0, 6, 1). */
+    CHECK(rc[m->ring_off[1]] == 1 && rc[m->ring_off[1] + 1] == 2);
     CHECK(mesh_interior_count(m) == 1);
     CHECK(m->max_valence == 6);
     CHECK_CLOSE(mesh_mean_edge(m), 1.0, 1e-12);
@@ -339,6 +350,148 @@ static double rel_diff(double a, double b)
     return s > 0.0 ? fabs(a - b) / s : 0.0;
 }
 
+/* Ring slots (mesh_need_ring_faces, mesh_need_ring_corners) of m against a search
+ * over all faces: slot j < mesh_fan_faces of vertex i names the one face stored as a
+ * rotation of (i, Q_j, Q_{j+1}) and the corner c where i sits in it; an open fan's
+ * last slot has -1 and MESH_NO_CORNER; each face is named once at each of its
+ * corners whose vertex has a ring.  Then the mixed area against the construction it
+ * replaces (the corner-area cache summed through the ring faces in ring order),
+ * bitwise.  Returns the number of slots checked.                                */
+static size_t check_ring_slots(mesh *m, const char *what)
+{
+    const int *rf = mesh_need_ring_faces(m);
+    const unsigned char *rc = mesh_need_ring_corners(m);
+    const double *ca = mesh_need_corner_area(m), *ma = mesh_need_mixed_area(m);
+    CHECK(rf && rc && ca && ma);
+    if (!rf || !rc || !ca || !ma)
+        return 0;
+    int *named = calloc(m->nf ? m->nf : 1, sizeof *named);
+    double *ref = calloc(m->nv ? m->nv : 1, sizeof *ref);
+    HX_ASSERT(named && ref);
+    size_t slots = 0, bad = 0;
+    for (size_t i = 0; i < m->nv; i++) {
+        const int *r = m->ring + m->ring_off[i];
+        int deg = mesh_ring_len(m, i), nface = mesh_fan_faces(m, i);
+        bad += nface != ((m->vflag[i] & MESH_BOUNDARY) ? deg - 1 : deg);
+        for (int j = 0; j < deg; j++, slots++) {
+            int s = m->ring_off[i] + j;
+            if (j >= nface) {
+                bad += rf[s] != -1 || rc[s] != MESH_NO_CORNER;
+                continue;
+            }
+            int want = -1, wc = -1, found = 0;
+            for (size_t t = 0; t < m->nf; t++)
+                for (int c = 0; c < 3; c++)
+                    if (m->f[3 * t + c] == (int) i && m->f[3 * t + (c + 1) % 3] == r[j] &&
+                        m->f[3 * t + (c + 2) % 3] == r[(j + 1) % deg]) {
+                        want = (int) t;
+                        wc = c;
+                        found++;
+                    }
+            bad += found != 1 || rf[s] != want || rc[s] != wc;
+            if (rf[s] >= 0 && (size_t) rf[s] < m->nf)
+                named[rf[s]]++;
+            /* The old mixed area: the cached corner area of i in face rf[s]. */
+            const int *ft = m->f + 3 * want;
+            int c = ft[0] == (int) i ? 0 : ft[1] == (int) i ? 1 : 2;
+            ref[i] += ca[3 * want + c];
+        }
+    }
+    size_t bad_named = 0;
+    for (size_t t = 0; t < m->nf; t++) {
+        int corners = 0;
+        for (int c = 0; c < 3; c++)
+            corners += mesh_ring_len(m, (size_t) m->f[3 * t + c]) > 0;
+        bad_named += named[t] != corners;
+    }
+    int same = memcmp(ref, ma, m->nv * sizeof *ref) == 0;
+    if (bad || bad_named || !same)
+        fprintf(stderr, "  ring slots of %s: %zu wrong slots, %zu faces named wrongly, mixed area %s\n", what,
+                bad, bad_named, same ? "bitwise equal" : "DIFFERS from the corner-area cache");
+    CHECK(bad == 0);
+    CHECK(bad_named == 0);
+    CHECK(same);
+    free(named);
+    free(ref);
+    return slots;
+}
+
+/* check_ring_slots on a perturbed grid (open, every diagonal rule), a Delaunay mesh of
+ * random points, a closed sphere with obtuse faces and a mesh with non-manifold
+ * vertices (two fans sharing a vertex, three faces on one edge); after the ring
+ * quantities are dropped they come back equal.                                   */
+static void test_ring_slots(void)
+{
+    const surface *s = surf_find("expgraph");
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    double par[SURF_MAXPAR];
+    CHECK(surf_params(s, NULL, par) == HX_OK);
+    size_t slots = 0;
+    for (int diag = SAMP_DIAG_MAIN; diag <= SAMP_DIAG_SHORTEST; diag++) {
+        samp_opts o = {.h = 0.1, .rho = 0.3, .seed = 3, .p = {diag}};
+        mesh *g = NULL;
+        CHECK(samp_grid_mesh(s, par, &o, &g, NULL) == HX_OK);
+        if (g) {
+            slots += check_ring_slots(g, "a perturbed grid");
+            /* Dropped and asked again: the same values. */
+            int *keep = malloc((size_t) g->ring_off[g->nv] * sizeof *keep);
+            HX_ASSERT(keep);
+            memcpy(keep, mesh_need_ring_faces(g), (size_t) g->ring_off[g->nv] * sizeof *keep);
+            mesh_drop_quantities(g);
+            CHECK(mesh_derived_fills(g) == 0);
+            const int *again = mesh_need_ring_faces(g);
+            CHECK(again && memcmp(again, keep, (size_t) g->ring_off[g->nv] * sizeof *keep) == 0);
+            CHECK(mesh_derived_fills(g) == 1);
+            free(keep);
+        }
+        mesh_free(g);
+    }
+    const sampler *dl = samp_find("delaunay");
+    CHECK(dl != NULL);
+    if (dl) {
+        samp_opts o = {.h = 0.1, .seed = 5};
+        mesh *d = NULL;
+        CHECK(samp_mesh(dl, s, par, &o, NULL, &d, NULL) == HX_OK);
+        if (d)
+            slots += check_ring_slots(d, "a Delaunay mesh");
+        mesh_free(d);
+    }
+    mesh *sp = tu_sphere(2, 1.0);
+    for (size_t i = 0; i < sp->nv; i++) {
+        sp->x[3 * i] += 0.05 * sin(1.7 * (double) i);
+        sp->x[3 * i + 1] += 0.05 * cos(2.3 * (double) i);
+    }
+    mesh_drop_derived(sp);
+    CHECK(mesh_need_rings(sp) == HX_OK);
+    slots += check_ring_slots(sp, "a perturbed sphere");
+    mesh_free(sp);
+
+    /* Non-manifold: the hexagon, a second fan (0, 7, 8), (0, 8, 9) at its centre,
+     * and a fin (1, 2, 10) on the edge 1 -> 2; faces listed in a scrambled order. */
+    mesh *h = hexagon();
+    mesh *nm = mesh_alloc(11, 9, 0);
+    memcpy(nm->x, h->x, 21 * sizeof(double));
+    for (int k = 7; k < 11; k++) {
+        nm->x[3 * k] = 0.3 * k;
+        nm->x[3 * k + 1] = 0.1 * k * k;
+        nm->x[3 * k + 2] = 1.0 + 0.2 * k;
+    }
+    int extra[9] = {0, 7, 8, 1, 2, 10, 0, 8, 9};
+    memcpy(nm->f, extra + 3, 3 * sizeof(int));
+    memcpy(nm->f + 3, h->f, 18 * sizeof(int));
+    memcpy(nm->f + 21, extra, 3 * sizeof(int));
+    memcpy(nm->f + 24, extra + 6, 3 * sizeof(int));
+    mesh_free(h);
+    CHECK(mesh_need_rings(nm) == HX_OK);
+    CHECK(nm->vflag[0] == MESH_NONMANIFOLD && nm->vflag[1] == MESH_NONMANIFOLD &&
+          nm->vflag[2] == MESH_NONMANIFOLD && nm->vflag[10] == MESH_BOUNDARY && nm->vflag[3] == MESH_BOUNDARY);
+    slots += check_ring_slots(nm, "a non-manifold mesh");
+    mesh_free(nm);
+    CHECK(slots > 1000);
+}
+
 /* The shared quantities of mesh.h (mesh_need_*) against direct computations, on a
  * closed sphere whose vertices are pushed off their places so that many faces are
  * obtuse, and on the open hexagon fan: face areas and normals from a different
@@ -369,10 +522,10 @@ static void test_derived(void)
         mesh_free(m);
         return;
     }
-    CHECK(mesh_derived_fills(m) == 5);
+    CHECK(mesh_derived_fills(m) == 6); /* the five and the ring corners of mixed_area */
     CHECK(mesh_need_face_area(m) == fa && mesh_need_face_normal(m) == fn && mesh_need_corner_area(m) == ca &&
           mesh_need_mixed_area(m) == ma && mesh_need_bary_area(m) == ba);
-    CHECK(mesh_derived_fills(m) == 5);
+    CHECK(mesh_derived_fills(m) == 6);
     double err_fa = 0.0, err_fn = 0.0, total = 0.0;
     int obtuse = 0;
     for (size_t t = 0; t < m->nf; t++) {
@@ -431,7 +584,7 @@ static void test_derived(void)
     for (int k = 1; k < nthr && k < 64; k++)
         same &= seen[k] == seen[0];
     CHECK(same);
-    CHECK(mesh_derived_fills(m2) == 2); /* corner areas and mixed areas, once each */
+    CHECK(mesh_derived_fills(m2) == 2); /* ring corners and mixed areas, once each */
     CHECK(seen[0] && memcmp(seen[0], ma, m->nv * sizeof(double)) == 0);
     mesh_free(m2);
 
@@ -464,6 +617,7 @@ void test_core(void)
 {
     test_one_line();
     test_rings();
+    test_ring_slots();
     test_derived();
     test_samp();
     test_metrics();
