@@ -24,6 +24,13 @@
 
 #include "hx.h"
 #include "vec3.h"
+#include "fan.h"
+
+#if defined(__SSE2__) && !defined(FAN_SCALAR)
+#define MESH_SSE2 1
+#else
+#define MESH_SSE2 0
+#endif
 
 #include <stdlib.h>
 #include <math.h>
@@ -397,6 +404,48 @@ void mesh_corner_areas(const mesh *m, size_t t, double wt[3])
     mesh_corner_areas_xyz(m->x + 3 * ft[0], m->x + 3 * ft[1], m->x + 3 * ft[2], wt);
 }
 
+#if MESH_SSE2
+/* corner_areas_v on two faces at once, lane l the face with corners v[l][0..2] in
+ * stored order, returning in w[l] the corner area at corner c_l: every operation
+ * of corner_areas_v per lane in its order (negation by the sign bit, the branches
+ * as bit selections), so w[l] has corner_areas_v's bits.                         */
+static inline __m128d sel2(__m128d k, __m128d a, __m128d b) /* k ? a : b */
+{
+    return _mm_or_pd(_mm_and_pd(k, a), _mm_andnot_pd(k, b));
+}
+
+static inline __m128d lane_eq2(int lo, int hi, int c)
+{
+    return _mm_castsi128_pd(_mm_set_epi64x(hi == c ? -1 : 0, lo == c ? -1 : 0));
+}
+
+static inline void corner_areas_2(const double *x, int v[2][3], int c0, int c1, double w[2])
+{
+    v3x2 p0 = v3x2_load(x, v[0][0], v[1][0]), p1 = v3x2_load(x, v[0][1], v[1][1]);
+    v3x2 p2 = v3x2_load(x, v[0][2], v[1][2]);
+    v3x2 E0 = v3x2_sub(p1, p0), E1 = v3x2_sub(p2, p1), E2 = v3x2_sub(p0, p2);
+    v3x2 cr = v3x2_cross(E0, v3x2_sub(p2, p0));
+    __m128d twice = _mm_sqrt_pd(v3x2_dot(cr, cr)), zero = _mm_setzero_pd();
+    __m128d pos = _mm_cmpgt_pd(twice, zero), sign = _mm_set1_pd(-0.0);
+    __m128d itw = _mm_div_pd(_mm_set1_pd(1.0), twice);
+    __m128d cot0 = _mm_mul_pd(_mm_xor_pd(v3x2_dot(E0, E2), sign), itw);
+    __m128d cot1 = _mm_mul_pd(_mm_xor_pd(v3x2_dot(E1, E0), sign), itw);
+    __m128d cot2 = _mm_mul_pd(_mm_xor_pd(v3x2_dot(E2, E1), sign), itw);
+    __m128d l0 = v3x2_dot(E1, E1), l1 = v3x2_dot(E2, E2), l2 = v3x2_dot(E0, E0);
+    __m128d o2 = _mm_cmplt_pd(cot2, zero), o1 = _mm_andnot_pd(o2, _mm_cmplt_pd(cot1, zero));
+    __m128d o0 = _mm_andnot_pd(_mm_or_pd(o2, o1), _mm_cmplt_pd(cot0, zero));
+    __m128d ob = _mm_or_pd(_mm_or_pd(o0, o1), o2);
+    __m128d q = _mm_mul_pd(_mm_set1_pd(0.25), twice), e = _mm_mul_pd(_mm_set1_pd(0.125), twice);
+    __m128d h = _mm_set1_pd(0.125);
+    __m128d w0 = sel2(ob, sel2(o0, q, e), _mm_mul_pd(h, _mm_add_pd(_mm_mul_pd(l2, cot2), _mm_mul_pd(l1, cot1))));
+    __m128d w1 = sel2(ob, sel2(o1, q, e), _mm_mul_pd(h, _mm_add_pd(_mm_mul_pd(l0, cot0), _mm_mul_pd(l2, cot2))));
+    __m128d w2 = sel2(ob, sel2(o2, q, e), _mm_mul_pd(h, _mm_add_pd(_mm_mul_pd(l1, cot1), _mm_mul_pd(l0, cot0))));
+    __m128d ok = _mm_and_pd(pos, _mm_cmpgt_pd(_mm_add_pd(_mm_add_pd(w0, w1), w2), zero));
+    __m128d wc = sel2(lane_eq2(c0, c1, 0), w0, sel2(lane_eq2(c0, c1, 1), w1, w2));
+    _mm_storeu_pd(w, _mm_and_pd(ok, wc));
+}
+#endif
+
 static void *fill_corner_area(mesh *m, struct mesh_derived *d)
 {
     if (d->corner_area)
@@ -501,7 +550,9 @@ static void *fill_mixed_area(mesh *m, struct mesh_derived *d)
         return NULL;
     /* Face (i, Q_j, Q_j+1) is stored as (i, a, b), (b, i, a) or (a, b, i):
      * corner c of i says which, and its corners go to corner_areas_v in that order
-     * (each ring point loaded once: Q_j+1 of one slot is Q_j of the next).         */
+     * (each ring point loaded once: Q_j+1 of one slot is Q_j of the next).  With
+     * SSE2, two slots at a time (corner_areas_2: the same operations per lane),
+     * the sum still taken slot by slot in ring order.                           */
     for (size_t i = 0; i < m->nv; i++) {
         const int *r = m->ring + m->ring_off[i];
         const unsigned char *ri = rc + m->ring_off[i];
@@ -511,8 +562,29 @@ static void *fill_mixed_area(mesh *m, struct mesh_derived *d)
             a[i] = s;
             continue;
         }
-        vec3 pi = v3_load(m->x + 3 * i), qa = v3_load(m->x + 3 * r[0]);
-        for (int j = 0; j < deg; j++) {
+        int j0 = 0;
+#if MESH_SSE2
+        int nfan = ri[deg - 1] == MESH_NO_CORNER ? deg - 1 : deg;
+        for (; j0 + 1 < nfan; j0 += 2) {
+            int v[2][3];
+            for (int l = 0; l < 2; l++) {
+                int j = j0 + l, qa = r[j], qb = r[j + 1 < deg ? j + 1 : 0], c = ri[j];
+                v[l][0] = c == 0 ? (int) i : c == 1 ? qb : qa;
+                v[l][1] = c == 0 ? qa : c == 1 ? (int) i : qb;
+                v[l][2] = c == 0 ? qb : c == 1 ? qa : (int) i;
+            }
+            double w2[2];
+            corner_areas_2(m->x, v, ri[j0], ri[j0 + 1], w2);
+            s += w2[0];
+            s += w2[1];
+        }
+        if (j0 == deg) {
+            a[i] = s;
+            continue;
+        }
+#endif
+        vec3 pi = v3_load(m->x + 3 * i), qa = v3_load(m->x + 3 * r[j0]);
+        for (int j = j0; j < deg; j++) {
             vec3 qb = v3_load(m->x + 3 * r[j + 1 < deg ? j + 1 : 0]);
             int c = ri[j];
             if (c == MESH_NO_CORNER) {
