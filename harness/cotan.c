@@ -105,28 +105,25 @@ int cotan_vertex_angles(const mesh *m, size_t i, cotan_sums *out, double *angles
     return cotan_fan(m, i, out, angles);
 }
 
-/* The area a vertex loop divides by: the Voronoi area of the walk, or the mixed
- * area from the mesh's shared cache (mesh_need_mixed_area, the same Fig. 4 rule
- * summed over the same faces in the same ring order; the walk's A_mixed differs
- * from it by round-off only, as its cross products are taken at P).            */
-static double cotan_area(const cotan_sums *c, const double *mixed, size_t i)
+/* The area a vertex loop divides by: the walk's Voronoi or mixed area (the mixed
+ * one is the Fig. 4 rule of mesh_need_mixed_area, summed over the same faces in
+ * the same ring order, with the cross products taken at P: the two agree to
+ * round-off, and the walk's costs nothing more).                               */
+static double cotan_area(const cotan_sums *c, int area)
 {
-    return mixed ? mixed[i] : c->A_voronoi;
+    return area == COTAN_MIXED ? c->A_mixed : c->A_voronoi;
 }
 
 int cotan_mean_compute(const mesh *m, est_out *out, int area)
 {
-    const double *mixed = NULL;
-    if (area != COTAN_VORONOI && !(mixed = mesh_need_mixed_area(m)))
-        return HX_ENOMEM;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++) {
         cotan_sums c;
-        if (cotan_fan(m, (size_t) i, &c, NULL) != 0 || !(cotan_area(&c, mixed, (size_t) i) > 0.0)) {
+        if (cotan_fan(m, (size_t) i, &c, NULL) != 0 || !(cotan_area(&c, area) > 0.0)) {
             out->H[i] = (double) NAN;
             continue;
         }
-        double norm = v3_norm(c.S) / (4.0 * cotan_area(&c, mixed, (size_t) i));
+        double norm = v3_norm(c.S) / (4.0 * cotan_area(&c, area));
         /* S points against the normal where the surface bends away from it. */
         out->H[i] = v3_dot(c.S, c.N) <= 0.0 ? norm : -norm;
     }
@@ -135,19 +132,16 @@ int cotan_mean_compute(const mesh *m, est_out *out, int area)
 
 int cotan_defect_compute(const mesh *m, est_out *out, int area)
 {
-    const double *mixed = NULL;
-    if (area != COTAN_VORONOI && !(mixed = mesh_need_mixed_area(m)))
-        return HX_ENOMEM;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < (long) m->nv; i++) {
         cotan_sums c;
         double sum;
-        if (cotan_fan(m, (size_t) i, &c, &sum) != 0 || !(cotan_area(&c, mixed, (size_t) i) > 0.0)) {
+        if (cotan_fan(m, (size_t) i, &c, &sum) != 0 || !(cotan_area(&c, area) > 0.0)) {
             out->K[i] = (double) NAN;
             continue;
         }
         /* Defect per unit area. */
-        out->K[i] = (2.0 * HX_PI - sum) / cotan_area(&c, mixed, (size_t) i);
+        out->K[i] = (2.0 * HX_PI - sum) / cotan_area(&c, area);
     }
     return HX_OK;
 }

@@ -12,14 +12,18 @@
  * Returns 0 on success, -1 for a boundary or non-manifold vertex or a degenerate
  * face (zero area: the cotangent is undefined).
  *
- * The estimators' vertex loops, with A = the mixed area (area == COTAN_MIXED; from
- * mesh_need_mixed_area, harness/mesh.h, the same rule as A_mixed up to round-off) or
- * A = A_voronoi (COTAN_VORONOI); NaN where cotan_vertex fails or A <= 0:
+ * The estimators' vertex loops, with A = the walk's own A_mixed (area ==
+ * COTAN_MIXED) or A = A_voronoi (COTAN_VORONOI); NaN where cotan_vertex fails or
+ * A <= 0:
  *   cotan_mean_compute:   out->H = |S| / (4 A), negated when <S, N> > 0 (S points
  *                         against the normal where the surface bends away from it);
  *   cotan_defect_compute: out->K = (2 pi - sum_j alpha_j) / A, alpha_j =
  *                         angle(a_j, a_{j+1}) the angles at P of the closed fan.
- * Both return HX_OK, or HX_ENOMEM when the mesh's mixed-area cache cannot be made.                                        */
+ * Both return HX_OK.  (They read no mesh cache: the mixed area comes with the walk,
+ * so they need nothing beyond the mesh.  Until issue 16 they divided by
+ * mesh_need_mixed_area, the same Fig. 4 rule summed from per-face corner areas:
+ * equal to A_mixed up to round-off, within 1e-15 relative (test group core), but
+ * costing a second pass over the faces and 14 to 56 bytes per vertex.)            */
 #ifndef COTAN_H
 #define COTAN_H
 
