@@ -1,11 +1,17 @@
 # bench.mk: the benchmark (issue 7) and the fine Figure 4 study; included by the Makefile.
 #
 #   make bench            speed and memory of every estimator on 1e4 .. 1e7 vertices
-#                         (median, min, max and quartiles of >= 5 runs; the touch floor;
-#                         every sampler's sample+build at 1e5 and 1e6):
+#                         (median, min, max and quartiles of the runs: >= 5 for every
+#                         row a target judges, at 1e7 too; 3 for the other rows from
+#                         1e6 on, 1 for the estimators' all-threads rows at 1e7; the
+#                         touch floor; every sampler's sample+build at 1e5 and 1e6):
 #                         results/bench.tsv, results/bench.png/.pdf, results/bench-table1.tsv
 #                         (Table 1's timing column); exponents and targets (at 1e6 and
-#                         1e7) on stdout; about 10 minutes (580 s) on this 2-core machine
+#                         1e7) on stdout; 580 s near idle (load 1.1-1.2) and 721 s at
+#                         a load of 5-7 from other jobs, in a whole make bench (the old
+#                         plan, 5 runs for the other rows up to 1e6 and 3 all-threads
+#                         runs at 1e7: 1513 s at a load of 4-6); 284 s of it are the
+#                         five runs at 1e7 of the one-thread rows a target judges
 #   (then, when the peers are installed, make bench-peers: scripts/peers/peers.mk)
 #   make bench-peers      the peers (CGAL jets, VTK vtkCurvatures, MeshLab's curvature
 #                         filters) timed beside our estimators of the comparable pairs
@@ -16,16 +22,20 @@
 #                         vertex against RMS error on the exp graph).  What is timed: ours
 #                         by "bin/bench --mesh FILE" (compute alone, one thread, wall
 #                         clock, 5 runs); CGAL the driver's steady_clock sum over its
-#                         Monge_via_jet_fitting calls (5 process runs); VTK
+#                         Monge_via_jet_fitting calls on every 20th vertex
+#                         (BENCH_PEERS_CGAL_STRIDE; 5 passes in one process); VTK
 #                         vtkCurvatures.Update() (5 runs in one process); MeshLab, which
-#                         has no timer, (wall(6 filters) - median wall(1)) / 5.  The
+#                         has no timer, (wall(5 filters) - median wall(no filter)) / 5.  The
 #                         peers' timers are wall clocks, so ours is wall too here (CPU in
 #                         results/bench.tsv); under load both are upper bounds, and the
 #                         ratios hold only when the load was steady (the table header
 #                         has the load average before and after).  Without the peers it
 #                         prints one line saying they were skipped (docs/peers.md).
-#                         It took 1164 s at 1e6 vertices (load 3.7-4.0 from other jobs),
-#                         so with the peers make bench is about 30 minutes, not ten;
+#                         It took 223 s at 1e6 vertices near idle and 301 s at a load of
+#                         2-4 (the old scheme, 5 CGAL processes and 10 MeshLab runs per
+#                         surface: 1164 s at 3.7-4.0); the whole make bench 805 s (13.4
+#                         minutes) near idle, 1025 s loaded; the timing of CGAL on a
+#                         subset is measured against the full run in docs/peers.md;
 #                         BENCH_PEERS_SURFACES=expgraph halves the peer part
 #   make reproduce-fine   Figure 4 top extended to h = 0.002, 0.001 (3 and 12 million
 #                         vertices): results/fig4-fine.tsv, results/fig4-fine.png/.pdf

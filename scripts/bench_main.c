@@ -19,7 +19,11 @@
  *                  exact normal when it needs one: compute R times with one thread
  *                  and R times with all threads (omp_set_num_threads), outputs
  *                  allocated and NaN-filled once, timed by est_run_into (the one
- *                  caller of compute, estimators/estimator.h): one-thread rows are
+ *                  caller of compute, estimators/estimator.h) after dropping the
+ *                  mesh's shared quantities (mesh_drop_quantities: every run pays
+ *                  for the mixed areas, ring faces, ... it asks for, as an estimator
+ *                  of a study does; before, only the first run did, and the median
+ *                  left them out): one-thread rows are
  *                  the process's CPU time of compute (robust on a loaded machine),
  *                  all-threads rows its wall time.
  * Time per vertex t = seconds / N; a row gives the median, min, max and the
@@ -27,11 +31,15 @@
  * R = 11 at N <= 2e4 (--repeats-small: short runs, where a thread that the
  * scheduler delays shows most), R = 5 (--repeats and --repeats-large); fewer when
  * the first run shows that R runs would exceed --budget seconds (default 6), but
- * never below 5 (BENCH_MINRUNS) unless R itself is smaller, except for the rows no
- * target judges (estimators without a target, every all-threads row, and at N >=
- * 5e6 the targets of issue 7 that the performance issue does not set), which may
- * drop to 3 (BENCH_SLOWRUNS); all-threads rows at N >= 5e6 get 3 runs.  So make
- * bench stays near ten minutes.  At sizes N >= 5e6 an
+ * never below 5 (BENCH_MINRUNS) unless R itself is smaller for every row a target
+ * judges (one thread: the touch floor, sample+build and every estimator with a
+ * target below, at every size, 1e7 included).  The rows no target judges (rings,
+ * truth, estimators without a target, every all-threads row) may drop to 3
+ * (BENCH_SLOWRUNS) under the budget and get 3 at N >= 1e6 (--few-from); the
+ * all-threads rows of the estimators at N >= 5e6 (--large, which also sets where
+ * --repeats-large and --skip-slow apply) get one run (BENCH_LARGEALLRUNS; their
+ * repeats column says so).  So make bench stays near ten minutes.  At sizes
+ * N >= 5e6 an
  * estimator slower than --skip-slow ns per vertex (default 1000, one thread) at the
  * previous size is skipped: its rows carry NaN and status "skipped"; every target
  * below is then still judged at the largest size where it was timed (1e6 at least),
@@ -49,9 +57,11 @@
  *   bytes_per_vertex (model) = the arrays a study of that estimator's quantities
  *   with exact normals holds while the estimator runs (one size, one seed):
  *     mesh  x 24 N + f 12 nf + ring_off 4 (N + 1)
- *           + ring, ring_face 2 x 4 ring_off[N] + vflag N          (mesh.c; the
+ *           + ring 4 ring_off[N] + vflag N                        (mesh.c; the
  *           runner frees uv, 16 N, once the truth is stored; the sample+build
- *           rows count it)
+ *           rows count it; the ring faces, 4 ring_off[N], and the mesh's other
+ *           shared quantities are made only for an estimator that asks for
+ *           them, mesh_need_*, and are counted in rss only)
  *     truth the fields the study reads (run.c truth_needs): n 24 N when the
  *           estimator takes the exact normal or is a normal estimator; H 8 N
  *           (mean), K 8 N (gauss), H, K, k1, k2, d1 56 N (tensor)
@@ -96,6 +106,7 @@
  *
  * Usage: bench [-o TABLE] [--table1 EXP] [--table1-out FILE] [--sizes N,N,...]
  *              [--repeats R] [--repeats-small R] [--repeats-large R] [--budget S] [--skip-slow NS]
+ *              [--large N] [--few-from N]
  *              [--only NAME,NAME,...] [--specs SPEC,...] [--threads T] [--sampler NAME]
  *              [--sampler-sizes N,N,...] [--no-samplers]
  *        bench --mesh FILE --only SPEC,... [--repeats R] [--clock cpu|wall] [-o TABLE]
@@ -149,6 +160,7 @@ typedef struct {
     double size[BENCH_MAXSIZE];
     int repeats, repeats_small, repeats_large;
     double budget, skip_slow, large;
+    double fewn;            /* --few-from: BENCH_FEWN */
     char only[1024];
     int threads_all;
     const sampler *sm;      /* --sampler */
@@ -164,6 +176,8 @@ typedef struct {
 
 #define BENCH_MINRUNS 5
 #define BENCH_SLOWRUNS 3
+#define BENCH_FEWN 1e6          /* from this size (--few-from) the rows no target judges get BENCH_SLOWRUNS */
+#define BENCH_LARGEALLRUNS 1    /* all-threads runs at N >= --large (5e6) */
 
 static bench_row rows[BENCH_MAXROW];
 static int nrows;
@@ -281,7 +295,7 @@ static double mesh_bytes(const mesh *m)
 {
     double nv = (double) m->nv, nf = (double) m->nf;
     double slots = (double) m->ring_off[m->nv];
-    return 24.0 * nv + (m->uv ? 16.0 * nv : 0.0) + 12.0 * nf + 4.0 * (nv + 1.0) + 2.0 * 4.0 * slots + nv;
+    return 24.0 * nv + (m->uv ? 16.0 * nv : 0.0) + 12.0 * nf + 4.0 * (nv + 1.0) + 4.0 * slots + nv;
 }
 
 static double out_doubles(est_kind k)
@@ -444,9 +458,21 @@ typedef struct {
     const char *name;       /* e->name, or the spec's name with its parameters */
 } bench_est;
 
+/* One timed run of compute: the mesh's shared quantities (mesh_need_*: mixed and
+ * barycentric areas, ring faces and corners, ...) are dropped first, outside the
+ * timer, so that every run pays for the ones its estimator asks for, as each
+ * estimator of a study does (run.c drops them after each); the rings stay (they
+ * are timed in sample+build).                                                    */
+static int bench_run_once(const estimator *e, const double *par, mesh *m, const double *n, est_out *o,
+                          est_timing *tm)
+{
+    mesh_drop_quantities(m);
+    return est_run_into(e, par, m, n, o, tm);
+}
+
 /* Time one estimator R times on m with the given thread count, into a row: the
  * CPU time of compute with one thread, its wall time with more (est_run_into). */
-static int time_estimator(const bench_est *be, const mesh *m, const double *n, est_out *o, int threads,
+static int time_estimator(const bench_est *be, mesh *m, const double *n, est_out *o, int threads,
                           int R, double budget, int min_runs, bench_row *row)
 {
     double t[BENCH_MAXREP];
@@ -454,7 +480,7 @@ static int time_estimator(const bench_est *be, const mesh *m, const double *n, e
     int runs = R;
     for (int r = 0; r < runs; r++) {
         est_timing tm;
-        int rc = est_run_into(be->e, be->par, m, n, o, &tm);
+        int rc = bench_run_once(be->e, be->par, m, n, o, &tm);
         t[r] = threads == 1 ? tm.cpu : tm.wall;
         if (rc) {
             snprintf(row->status, sizeof row->status, "failed");
@@ -543,7 +569,7 @@ static int bench_size(const bench_opts *bo, double N, double *prev_ns)
     bench_row *srow[2] = {NULL, NULL};
     for (int c = 0; c < nthr; c++) {
         set_threads(thr[c]);
-        int runs = R;
+        int runs = c > 0 && N >= bo->fewn && R > BENCH_SLOWRUNS ? BENCH_SLOWRUNS : R;
         for (int r = 0; r < runs; r++) {
             mesh_free(m);
             m = NULL;
@@ -552,7 +578,7 @@ static int bench_size(const bench_opts *bo, double N, double *prev_ns)
                 return rc;
             t[r] = hx_now() - t0;
             if (r == 0)
-                runs = runs_for_min(R, t[0], bo->budget, c == 0 ? BENCH_MINRUNS : BENCH_SLOWRUNS);
+                runs = runs_for_min(runs, t[0], bo->budget, c == 0 ? BENCH_MINRUNS : BENCH_SLOWRUNS);
         }
         if (selected(bo->only, "sample+build")) {
             srow[c] = add_row("sample+build", "mesh", m->nv, info.h, thr[c]);
@@ -574,7 +600,7 @@ static int bench_size(const bench_opts *bo, double N, double *prev_ns)
 
     /* Step 2: the one-rings alone (part of step 1). */
     if (selected(bo->only, "rings")) {
-        runs = R;
+        runs = N >= bo->fewn && R > BENCH_SLOWRUNS ? BENCH_SLOWRUNS : R;   /* no target */
         for (int r = 0; r < runs; r++) {
             mesh_drop_derived(m);
             double t0 = hx_now();
@@ -584,7 +610,7 @@ static int bench_size(const bench_opts *bo, double N, double *prev_ns)
             }
             t[r] = (hx_now() - t0) * 1e9 / (double) nv;
             if (r == 0)
-                runs = runs_for(R, t[0] * 1e-9 * (double) nv, bo->budget);
+                runs = runs_for(runs, t[0] * 1e-9 * (double) nv, bo->budget);
         }
         bench_row *row = add_row("rings", "mesh", nv, info.h, 1);
         row_stats(row, t, runs);
@@ -598,13 +624,13 @@ static int bench_size(const bench_opts *bo, double N, double *prev_ns)
         return rc;
     }
     set_threads(T);
-    runs = R;
+    runs = N >= bo->fewn && R > BENCH_SLOWRUNS ? BENCH_SLOWRUNS : R;   /* no target */
     for (int r = 0; r < runs; r++) {
         double t0 = hx_now();
         truth_fill(sf, par, m, &tr);
         t[r] = (hx_now() - t0) * 1e9 / (double) nv;
         if (r == 0)
-            runs = runs_for(R, t[0] * 1e-9 * (double) nv, bo->budget);
+            runs = runs_for(runs, t[0] * 1e-9 * (double) nv, bo->budget);
     }
     if (selected(bo->only, "truth")) {
         bench_row *row = add_row("truth", "mesh", nv, info.h, T);
@@ -672,13 +698,17 @@ static int bench_size(const bench_opts *bo, double N, double *prev_ns)
             bench_row *row = add_row(ename, e == &bench_touch ? "mesh" : est_kind_name(e->kind), nv, info.h,
                                      thr[c]);
             row->bytes_model = model;
-            /* Five runs at least for the targets (one thread; at N >= 5e6 only the
-             * performance issue's); the other rows may get BENCH_SLOWRUNS when five
-             * would not fit the budget, and the all-threads rows at N >= 5e6 get
-             * that many, so that make bench stays near ten minutes.                */
-            int level = target_level(ename);
-            int min_runs = c == 0 && (level == 2 || (level == 1 && !large)) ? BENCH_MINRUNS : BENCH_SLOWRUNS;
-            int Rc = c > 0 && large && R > BENCH_SLOWRUNS ? BENCH_SLOWRUNS : R;
+            /* Five runs at least for every row a target judges (one thread, a
+             * target of issue 7 or of the performance issue, or the touch floor),
+             * at every size.  The rows no target judges (all threads, estimators
+             * without a target) may get BENCH_SLOWRUNS when five would not fit the
+             * budget, get that many at N >= --few-from (1e6), and the all-threads
+             * rows at N >= --large (5e6) one run (BENCH_LARGEALLRUNS), so that make
+             * bench stays near ten minutes.                                        */
+            int judged = c == 0 && target_level(ename) > 0;
+            int min_runs = judged ? BENCH_MINRUNS : BENCH_SLOWRUNS;
+            int Rc = judged || R <= BENCH_SLOWRUNS ? R : c > 0 && large ? BENCH_LARGEALLRUNS
+                     : N >= bo->fewn ? BENCH_SLOWRUNS : R;
             rc = time_estimator(&list[k], m, exact_n, &o, thr[c], Rc, bo->budget, min_runs, row);
             if (c == 0)
                 prev_ns[k] = row->med;
@@ -834,7 +864,7 @@ static int bench_table1(const char *exp_path, const char *out_path, int R)
         double t[BENCH_MAXREP], med, lo, hi;
         for (int r = 0; r < R && !rc; r++) {
             est_timing tm;
-            rc = est_run_into(sp->e, sp->par, m, n, &o, &tm);
+            rc = bench_run_once(sp->e, sp->par, m, n, &o, &tm);
             t[r] = tm.cpu;  /* one thread: its CPU time */
         }
         est_out_free(&o);
@@ -1133,7 +1163,7 @@ static int bench_file(const char *path, const char *list, int R, int wall, const
         double t[BENCH_MAXREP], tc[BENCH_MAXREP], lo, hi;
         for (int r = 0; r < R && !rc; r++) {
             est_timing tm;
-            rc = est_run_into(sp->e, sp->par, m, n, &o, &tm);
+            rc = bench_run_once(sp->e, sp->par, m, n, &o, &tm);
             t[r] = (wall ? tm.wall : tm.cpu) * 1e9 / (double) nv;
             tc[r] = tm.cpu * 1e9 / (double) nv;
         }
@@ -1179,7 +1209,8 @@ static int usage(const char *msg)
         fprintf(stderr, "bench: %s\n", msg);
     fprintf(stderr, "usage: bench [-o TABLE] [--table1 EXP] [--table1-out FILE] [--sizes N,N,...]\n"
                     "             [--repeats R] [--repeats-small R] [--repeats-large R] [--budget S]\n"
-                    "             [--skip-slow NS] [--only NAME,...] [--specs SPEC,...] [--threads T]\n"
+                    "             [--skip-slow NS] [--large N] [--few-from N] [--only NAME,...] [--specs SPEC,...]\n"
+                    "             [--threads T]\n"
                     "             [--sampler NAME]\n"
                     "             [--sampler-sizes N,N,...] [--no-samplers]\n"
                     "       bench --mesh FILE --only SPEC,... [--repeats R] [--clock cpu|wall] [-o TABLE]\n"
@@ -1257,10 +1288,12 @@ int main(int argc, char **argv)
                                          {"no-samplers", no_argument, 0, 'N'},
                                          {"mesh", required_argument, 0, 'M'},
                                          {"clock", required_argument, 0, 'C'},
+                                         {"large", required_argument, 0, 'L'},
+                                         {"few-from", required_argument, 0, 'F'},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     bench_opts bo = {.repeats = 5, .repeats_small = 11, .repeats_large = 5, .budget = 6.0, .skip_slow = 1000.0,
-                     .large = 5e6, .samplers = 1};
+                     .large = 5e6, .fewn = BENCH_FEWN, .samplers = 1};
     parse_sizes("1e4,1e5,1e6,1e7", &bo);
     bo.sm = samp_find("grid");
     bo.nssize = 2;
@@ -1311,6 +1344,8 @@ int main(int argc, char **argv)
         }
         case 'N': bo.samplers = 0; break;
         case 'M': mesh_file = optarg; break;
+        case 'L': if (num_double("bench: --large", optarg, 1.0, 1e9, &bo.large)) return 2; break;
+        case 'F': if (num_double("bench: --few-from", optarg, 1.0, 1e9, &bo.fewn)) return 2; break;
         case 'C':
             if (strcmp(optarg, "wall") != 0 && strcmp(optarg, "cpu") != 0)
                 return usage("--clock: want cpu or wall");

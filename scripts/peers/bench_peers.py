@@ -6,7 +6,7 @@
     bench_peers.py run --harness BIN/harness --bench BIN/bench --work DIR -o TABLE.tsv
                        [--cgal PROGRAM] [--figure OUT.png] [--surfaces expgraph,torus]
                        [--vertices N] [--runs R] [--peers cgal,vtk,meshlab]
-                       [--if-installed] [--keep]
+                       [--cgal-stride S] [--if-installed] [--keep]
     bench_peers.py meshlab IN.off OUTDIR RUNS     (MeshLab's part, under run's Xvfb)
 
 run: for each surface (default the perturbed exp graph and the torus, rho = 0.3,
@@ -17,20 +17,30 @@ the same positions (%.17g, exact), and then, one after the other on that mesh:
   ours      bin/bench --mesh PLY --only SPECS --repeats R --clock wall: each of our
             estimators of the comparable pairs R times, one thread, the wall time of
             compute alone (exact normals from the PLY for those that take one)
-  cgal      the CGAL driver (scripts/peers/cgal_jet.cpp) R times: its TIMES.tsv, the
+  cgal      the CGAL driver (scripts/peers/cgal_jet.cpp) once, in its timing mode
+            "--subset S R": after one mesh load, R passes over the fixed subset of
+            every S-th vertex (--cgal-stride, default 20; 1 = every vertex), each the
             summed steady_clock time of Monge_via_jet_fitting::operator() over the
-            vertices, per degree (reading, the two-ring gathering and writing are
-            outside it)
+            subset, per degree, and the pass's CPU time (reading, the two-ring
+            gathering and writing are outside them); time per vertex = pass / subset
+            size.  A fit's cost depends only on its point set, so this estimates the
+            full run's time per vertex (measured: docs/peers.md).  Its values are
+            the subset's; the RMS is over the subset's vertices in the mask, and the
+            mask's vertices outside it are not counted as non-finite (a column
+            cgal_subset_H, 0 on the subset and nan elsewhere, scored with them, counts
+            them); notes and peer_timed_vertices say so
   vtk       scripts/peers/bench_vtk.py: vtkCurvatures.Update() R times per type
             (time.perf_counter, as scripts/peers/vtk_curv.py), polydata built once
-  meshlab   meshlabserver, which has no timer of its own: per filter, one run with
-            one copy of the filter per quantity needed (2 runs: they give the values
-            and wall(1)) and one run with R + 1 copies (wall(R + 1)); the time per
-            filter is (wall(R + 1) - median wall(1)) / R, i.e. R executions of the
-            filter in one process, start-up and I/O cancelled (peers.py's scheme).
-            Its spread is the range that the wall(1) jitter leaves:
-            (wall(R+1) - min wall(1)) / (wall(R+1) - max wall(1)).  The child's CPU
-            time (os.wait4) gives the same difference in CPU seconds, in notes.
+  meshlab   meshlabserver, which has no timer of its own (cmd_meshlab): per timed
+            filter one run with C = max(R, 2) executions of it (the last after a
+            "Duplicate Current layer", both layers saved: they give the values, H
+            and K for the principal-directions filter) and, before and after them,
+            two runs of the duplicate alone (wall(0)); the time per filter is
+            (wall(C) - median wall(0)) / C: C executions in one process, start-up,
+            load and saves cancelled; six runs per mesh.  Its spread is the range
+            that the wall(0) jitter leaves: (wall(C) - min wall(0)) / (wall(C) - max
+            wall(0)).  The child's CPU time (os.wait4) gives the same difference in
+            CPU seconds (notes, peer_cpu_ns_per_vertex).
 Every value file is scored by "harness eval --mesh PLY --truth --values V
 --values-rings K" (K = the peer's support: 2 for CGAL and MeshLab's quadric fit, 1
 otherwise) and ours by "harness eval --truth --estimators": the RMS error of H or K
@@ -41,11 +51,11 @@ bin/bench) and a "# bench-peers:" line (machine, load average before and after,
 runs, clocks).  A peer that is not installed gives rows with status "missing"; one
 that fails "crashed" / "garbage" / "wrong vertex count" / "unscored" (peers.py's
 statuses); their numbers are "-", the other peers go on.  Beside the wall-clock
-ratio, cpu_ratio compares CPU times where the peer's is measured (VTK:
-time.process_time around Update(); MeshLab: the child's CPU time, same difference;
-CGAL: "-", its driver times wall clock only) with our median CPU time of the same
-runs: on a loaded machine, where wall clocks count the time a process waits for a
-core, it is the steadier of the two.  --figure: time per vertex
+ratio, cpu_ratio compares the peers' CPU times (VTK: time.process_time around
+Update(); MeshLab: the child's CPU time, same difference; CGAL: the driver's
+CLOCK_PROCESS_CPUTIME_ID per pass) with our median CPU time of the same runs: on a
+loaded machine, where wall clocks count the time a process waits for a core, it is
+the steadier of the two.  --figure: time per vertex
 against RMS error on the exp graph (scripts/peers/bench_peers.gp), PNG and PDF.
 --if-installed: when scripts/peers/setup.sh --check says a peer package is missing
 (or HX_NO_PEERS is set), print one line saying the peer timing was skipped and how
@@ -88,10 +98,10 @@ PAIRS = [
 COLUMNS = ("surface", "vertices", "peer", "ours", "quantity", "peer_ns_per_vertex", "ours_ns_per_vertex", "ratio",
            "runs", "peer_spread", "ours_spread", "peer_rms", "ours_rms", "status", "peer_ns_min", "peer_ns_max",
            "ours_ns_min", "ours_ns_max", "peer_nonfinite", "ours_nonfinite", "peer_timer", "peer_cpu_ns_per_vertex",
-           "ours_cpu_ns_per_vertex", "cpu_ratio", "notes")
-TIMER = {"cgal": "steady_clock around each Monge_via_jet_fitting call, summed",
+           "ours_cpu_ns_per_vertex", "cpu_ratio", "notes", "peer_timed_vertices")
+TIMER = {"cgal": "steady_clock around each Monge_via_jet_fitting call, summed, every %(cgal_stride)d-th vertex",
          "vtk": "perf_counter around vtkCurvatures.Update()",
-         "meshlab": "(wall(R+1 filters) - median wall(1)) / R, one process"}
+         "meshlab": "(wall(R filters) - median wall(no filter)) / R, one process"}
 # MeshLab runs: NAME -> (script, method, {quantity: CurvColorMethod or CurvatureType})
 MESHLAB = [("meshlab_discrete", "discrete.mlx", 0, {"H": 0, "K": 1}),
            ("meshlab_taubin", "principal.mlx", 0, {"H": 0, "K": 1}),
@@ -146,7 +156,7 @@ def score(harness, ply, work, tag, values=None, rings=1, estimators=None):
     r = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     if r.returncode != 0:
         raise peers.PeerError("unscored", "harness eval: " + r.stderr.decode("utf-8", "replace").strip()[:300])
-    return {(w["estimator"], w["quantity"]): (float(w["rms"]), w["nonfinite"]) for w in read_rows(table)}
+    return {(w["estimator"], w["quantity"]): (float(w["rms"]), w["nonfinite"], w["measured"]) for w in read_rows(table)}
 
 
 def split_values(tsv, names, out):
@@ -163,22 +173,40 @@ def split_values(tsv, names, out):
 
 # ---- the peers ----------------------------------------------------------------------
 def peer_cgal(opts, off, nv, work, R):
-    """{key: [seconds per run]}, value file."""
+    """{key: [seconds per vertex, per run], key:cpu: [...]}, value files, {"timed": vertices
+    per timed run, "subset": True}: one driver process (cgal_jet --subset STRIDE R),
+    R passes over every STRIDE-th vertex after one mesh load."""
     prog = opts["cgal"]
     if os.environ.get("HX_NO_PEERS") or not prog or not os.access(prog, os.X_OK):
         raise peers.PeerError("missing", "CGAL driver not built (libcgal-dev libeigen3-dev; make peers)")
-    times = {}
-    tsv = os.path.join(work, "cgal.tsv")
-    for r in range(R):
-        tim = os.path.join(work, "cgal-times-%d.tsv" % r)
-        out = tsv if r == 0 else os.path.join(work, "cgal-run.tsv")
-        peers.run_peer([prog, off, out, tim], "cgal_jet")
-        for k, s in peers.read_times(tim).items():
-            times.setdefault(k, []).append(s)
-    # H and K only (the pairs' quantities), checked as peers.py checks a value file
+    S = opts["cgal_stride"]
+    tsv, tim = os.path.join(work, "cgal.tsv"), os.path.join(work, "cgal-times.tsv")
+    peers.run_peer([prog, off, tsv, tim, "--subset", str(S), str(R)], "cgal_jet")
+    times, nsub = {}, None
+    try:
+        for w in read_rows(tim):
+            n = int(w["vertices"])
+            if n < 1 or (nsub is not None and n != nsub) or int(w["stride"]) != S:
+                raise ValueError
+            nsub = n
+            times.setdefault(w["name"], []).append(float(w["seconds"]) / n)
+            times.setdefault(w["name"] + ":cpu", []).append(float(w["cpu_seconds"]) / n)
+    except (OSError, KeyError, ValueError, IndexError):
+        raise peers.PeerError("garbage", "%s: unreadable times" % tim)
+    if nsub != (nv + S - 1) // S:
+        raise peers.PeerError("garbage", "%s: %s subset vertices, not %d" % (tim, nsub, (nv + S - 1) // S))
+    # H and K only (the pairs' quantities), checked as peers.py checks a value file,
+    # and cgal_subset_H: 0 on the subset, nan elsewhere, whose non-finite count is the
+    # number of the mask's vertices outside the subset (subtracted from CGAL's)
     vals = split_values(tsv, ["cgal_jet2", "cgal_jet3"], os.path.join(work, "values-cgal.tsv"))
     peers.check_values(vals, nv)
-    return times, {2: vals}, {}
+    if S > 1:
+        with open(vals) as f, open(vals + ".tmp", "w") as o:
+            o.write(f.readline().rstrip("\n") + "\tcgal_subset_H\n")
+            for i, line in enumerate(f):
+                o.write(line.rstrip("\n") + ("\t0\n" if i % S == 0 else "\tnan\n"))
+        os.replace(vals + ".tmp", vals)
+    return times, {2: vals}, {"timed": nsub, "subset": S > 1}
 
 
 def peer_vtk(opts, off, nv, work, R):
@@ -191,11 +219,11 @@ def peer_vtk(opts, off, nv, work, R):
     times = {}
     try:
         for w in read_rows(tim):
-            times.setdefault(w["name"], []).append(float(w["seconds"]))
-            times.setdefault(w["name"] + ":cpu", []).append(float(w["cpu_seconds"]))
+            times.setdefault(w["name"], []).append(float(w["seconds"]) / nv)
+            times.setdefault(w["name"] + ":cpu", []).append(float(w["cpu_seconds"]) / nv)
     except (OSError, KeyError, ValueError, IndexError):
         raise peers.PeerError("garbage", "%s: unreadable times" % tim)
-    return times, {1: tsv}, {}
+    return times, {1: tsv}, {"timed": nv}
 
 
 def peer_meshlab(opts, off, nv, work, R):
@@ -212,32 +240,29 @@ def peer_meshlab(opts, off, nv, work, R):
     times, notes = {}, {}
     for w in read_rows(os.path.join(work, "meshlab-times.tsv")):
         times[w["name"]] = w
+    notes["timed"] = nv
     return times, {1: v1, 2: v2}, notes
 
 
-def meshlab_script(template, method, qtype, copies):
-    """A MeshLab script with `copies` copies of the <filter> of template
-    (scripts/peers/meshlab/*.mlx), its @METHOD@ and @TYPE@ set."""
-    text = open(os.path.join(HERE, "meshlab", template)).read()
-    text = text.replace("@METHOD@", str(method)).replace("@TYPE@", str(qtype))
-    body = text.split("<FilterScript>", 1)[1].split("</FilterScript>", 1)[0]
-    return "<!DOCTYPE FilterScript>\n<FilterScript>\n" + body * copies + "</FilterScript>\n"
-
-
-def meshlab_run(off, work, tmpl, method, qtype, copies):
-    """(quality list, wall seconds, CPU seconds) of one meshlabserver run with `copies`
-    copies of the filter; the CPU time is the child's (os.wait4)."""
+def meshlab_run(off, work, tag, filters, layers):
+    """(quality lists of layers 0 .. layers-1, wall seconds, CPU seconds) of one
+    meshlabserver run of the script made of `filters` (<filter> elements,
+    peers.meshlab_filter) saving each layer's vertex quality (-o -l k -m vq, binary
+    PLY); the CPU time is the child's (os.wait4).  Reading the outputs is after the
+    timed wait."""
     exe = os.environ.get("MESHLABSERVER", "meshlabserver")
-    mlx = os.path.join(work, "b_%s_%d_%d_%d.mlx" % (tmpl[:-4], method, qtype, copies))
-    ply = os.path.join(work, "b_%s_%d_%d_%d.ply" % (tmpl[:-4], method, qtype, copies))
-    with open(mlx, "w") as f:
-        f.write(meshlab_script(tmpl, method, qtype, copies))
-    if os.path.exists(ply):
-        os.remove(ply)
+    mlx = os.path.join(work, "b_%s.mlx" % tag)
+    peers.meshlab_write_script(mlx, filters)
+    outs = [os.path.join(work, "b_%s_%d.ply" % (tag, k)) for k in range(layers)]
+    cmd = [exe, "-i", off]
+    for k, o in enumerate(outs):
+        if os.path.exists(o):
+            os.remove(o)
+        cmd += ["-o", o, "-l", str(k), "-m", "vq"]
     log = open(os.path.join(work, "meshlab.log"), "ab")
     t0 = time.perf_counter()
     try:
-        p = subprocess.Popen([exe, "-i", off, "-o", ply, "-m", "vq", "-s", mlx], stdout=log, stderr=log)
+        p = subprocess.Popen(cmd + ["-s", mlx], stdout=log, stderr=log)
     except FileNotFoundError:
         raise peers.PeerError("missing", "%s not found" % exe)
     _, status, ru = os.wait4(p.pid, 0)
@@ -246,47 +271,66 @@ def meshlab_run(off, work, tmpl, method, qtype, copies):
     log.close()
     if p.returncode != 0:
         raise peers.PeerError("crashed", "meshlabserver: exit status %d (%s)" % (p.returncode, mlx))
-    if not os.path.exists(ply):
-        raise peers.PeerError("crashed", "meshlabserver wrote no %s" % ply)
-    verts, _ = peers.read_ply(ply)
-    os.remove(ply)
-    q = verts.get("quality")
-    if q is None:
-        raise peers.PeerError("garbage", "%s: no vertex quality" % ply)
-    return q, wall, ru.ru_utime + ru.ru_stime
+    with open(off) as f:
+        f.readline()
+        nv = int(f.readline().split()[0])
+    qs = [peers.meshlab_read(o, nv)[1] for o in outs]   # (checks the count; removes the file)
+    return qs, wall, ru.ru_utime + ru.ru_stime
 
 
 def cmd_meshlab(argv):
     """bench_peers.py meshlab IN.off OUTDIR RUNS: MeshLab's values (OUTDIR/meshlab-1.tsv:
     the one-ring filters, meshlab-2.tsv: the quadric fit) and times
-    (OUTDIR/meshlab-times.tsv: name wall1 wallN cpu1 cpuN copies seconds lo hi cpu_seconds)."""
+    (OUTDIR/meshlab-times.tsv: name wall0 wallN cpu0 cpuN copies seconds lo hi
+    cpu_seconds wall0_runs), from six meshlabserver runs, each loading IN.off:
+      base     twice (first and last): "Duplicate Current layer" alone, saving both
+               layers' quality (wall0, cpu0)
+      timed    per timed filter F (discrete Mean, discrete Gaussian, Taubin, quadric
+               fit) C = max(RUNS, 2) executions: C - 1 copies of F, the duplicate,
+               one more copy of F, saving both layers (wallN, cpuN); for the
+               principal-directions filter (which computes k1 and k2 whatever it
+               writes to quality) the last copy writes the Gaussian curvature and
+               the others the mean, so layer 0 holds H and layer 1 K; for the
+               discrete filter both layers hold the timed setting's quantity
+    seconds = (wallN - median wall0) / C: C executions of F in one process, the
+    start-up, the load, the duplicate and the saves cancelled; lo and hi with the
+    larger and the smaller wall0; cpu_seconds the same difference of the child's
+    CPU time.  Every value comes from a timed run (layers checked by peers.py's
+    test meshlab_layers to equal single-filter runs bit for bit)."""
     if len(argv) != 3:
         fail("usage: bench_peers.py meshlab IN.off OUTDIR RUNS")
     off, work, R = argv[0], argv[1], int(argv[2])
+    C = max(R, 2)
     with open(off) as f:
         f.readline()
         nv = int(f.readline().split()[0])
     cols, trows = {}, []
+    dup = peers.meshlab_filter("duplicate.mlx")
     try:
+        w0, c0, runs = [], [], []
+        _, wall, cpu = meshlab_run(off, work, "base", [dup], 2)
+        w0.append(wall)
+        c0.append(cpu)
         for name, tmpl, method, qs in MESHLAB:
             # discrete: Mean and Gaussian are two filter settings, each timed; the
-            # principal-directions filter computes everything once, timed with Mean.
-            timed = list(qs.items()) if tmpl == "discrete.mlx" else [("", qs["H"])]
-            w1, c1 = {}, {}
-            for qn, qt in qs.items():
-                q, wall, cpu = meshlab_run(off, work, tmpl, method, qt, 1)
-                if len(q) != nv:
-                    raise peers.PeerError("wrong vertex count", "meshlabserver: %d vertices for %d" % (len(q), nv))
-                cols[name + "_" + qn] = q
-                w1[qt], c1[qt] = wall, cpu
-            for qn, qt in timed:
-                _, walln, cpun = meshlab_run(off, work, tmpl, method, qt, R + 1)
-                base = sorted(w1.values())
-                med1 = statistics.median(base)
-                key = name + ("_" + qn if qn else "")
-                trows.append((key, med1, walln, statistics.median(c1.values()), cpun, R,
-                              (walln - med1) / R, (walln - base[-1]) / R, (walln - base[0]) / R,
-                              (cpun - statistics.median(c1.values())) / R, ",".join("%.3f" % w for w in base)))
+            # principal-directions filter computes everything once, timed once.
+            if tmpl == "discrete.mlx":
+                plan = [(name + "_" + qn, qt, qt, (name + "_" + qn,)) for qn, qt in qs.items()]
+            else:
+                plan = [(name, qs["H"], qs["K"], (name + "_H", name + "_K"))]
+            for key, qa, qb, names in plan:
+                fa, fb = peers.meshlab_filter(tmpl, method, qa), peers.meshlab_filter(tmpl, method, qb)
+                q, walln, cpun = meshlab_run(off, work, "time", [fa] * (C - 1) + [dup, fb], 2)
+                for k, n in enumerate(names):
+                    cols[n] = q[k]
+                runs.append((key, walln, cpun))
+        _, wall, cpu = meshlab_run(off, work, "base", [dup], 2)
+        w0.append(wall)
+        c0.append(cpu)
+        med0, cmed0 = statistics.median(w0), statistics.median(c0)
+        for key, walln, cpun in runs:
+            trows.append((key, med0, walln, cmed0, cpun, C, (walln - med0) / C, (walln - max(w0)) / C,
+                          (walln - min(w0)) / C, (cpun - cmed0) / C, ",".join("%.3f" % w for w in w0)))
     except peers.PeerError as e:
         sys.stderr.write("bench-peers: meshlab: %s\n" % e.detail)
         sys.exit({"crashed": 3, "garbage": 4, "wrong vertex count": 5, "missing": 6}.get(e.status, 1))
@@ -299,7 +343,7 @@ def cmd_meshlab(argv):
                 f.write("%d\t%s\n" % (i, "\t".join(repr(float(cols[k][i])) for k in keys)))
         os.replace(path + ".tmp", path)
     with open(os.path.join(work, "meshlab-times.tsv"), "w") as f:
-        f.write("name\twall1\twallN\tcpu1\tcpuN\tcopies\tseconds\tlo\thi\tcpu_seconds\twall1_runs\n")
+        f.write("name\twall0\twallN\tcpu0\tcpuN\tcopies\tseconds\tlo\thi\tcpu_seconds\twall0_runs\n")
         for t in trows:
             f.write("%s\t%.6f\t%.6f\t%.6f\t%.6f\t%d\t%.6f\t%.6f\t%.6f\t%.6f\t%s\n" % t)
 
@@ -338,23 +382,27 @@ def bench_surface(opts, surface, out_rows, fig_points):
             continue
         t0 = time.time()
         try:
-            times, values, _ = fn(opts, off, nv, work, R)
+            times, values, info = fn(opts, off, nv, work, R)
             sc = {}
             for rings, v in values.items():
                 sc.update(score(opts["harness"], ply, work, "%s-%d" % (group, rings), values=v, rings=rings))
-            results[group] = ("ok", "", times, sc)
+            if info.get("subset"):   # CGAL on every STRIDE-th vertex: the mask's others are not evaluated
+                off_subset = int(sc.pop(("cgal_subset", "H"))[1])
+                sc = {k: (v[0], str(int(v[1]) - off_subset), str(int(v[2]) - off_subset)) for k, v in sc.items()}
+            results[group] = ("ok", "", times, sc, info)
             say("%s: %s in %.0f s (load average %s)" % (surface, group, time.time() - t0, loadavg()))
         except peers.PeerError as e:
-            results[group] = (e.status, e.detail, {}, {})
+            results[group] = (e.status, e.detail, {}, {}, {})
             say("%s: %s: %s: %s" % (surface, group, e.status, e.detail))
 
     for name, q, our, key, group, rings in PAIRS:
         if group not in opts["peers"]:
             continue
-        status, detail, times, sc = results[group]
+        status, detail, times, sc, info = results[group]
         row = {c: "-" for c in COLUMNS}
         row.update({"surface": surface, "vertices": str(nv), "peer": name, "ours": our, "quantity": q,
-                    "status": status, "peer_timer": TIMER[group], "notes": detail[:200] or "-"})
+                    "status": status, "peer_timer": TIMER[group] % opts, "notes": detail[:200] or "-",
+                    "peer_timed_vertices": str(info.get("timed", "-"))})
         ot = otime.get(our)
         if ot:
             row.update({"ours_ns_per_vertex": ot["ns_per_vertex_median"], "ours_ns_min": ot["ns_per_vertex_min"],
@@ -376,9 +424,9 @@ def bench_surface(opts, surface, out_rows, fig_points):
                     row.update({"peer_ns_per_vertex": fmt(1e9 * med / nv), "peer_ns_min": fmt(1e9 * lo / nv),
                                 "peer_ns_max": fmt(1e9 * hi / nv), "runs": "%s" % t["copies"]})
                     row["peer_spread"] = fmt(hi / lo, "%.3f") if lo > 0 else "-"
-                    row["notes"] = ("%s filters in one process; wall(1) runs %s s, wall(%d) %s s; CPU: %.4g ns "
-                                    "per vertex" % (t["copies"], t["wall1_runs"], int(t["copies"]) + 1, t["wallN"],
-                                                    1e9 * float(t["cpu_seconds"]) / nv))
+                    row["notes"] = ("%s filters in one process; wall(no filter) runs %s s, wall(%s) %s s; CPU: "
+                                    "%.4g ns per vertex" % (t["copies"], t["wall0_runs"], t["copies"], t["wallN"],
+                                                            1e9 * float(t["cpu_seconds"]) / nv))
                     row["peer_cpu_ns_per_vertex"] = fmt(1e9 * float(t["cpu_seconds"]) / nv)
                     if not lo > 0:
                         row["status"] = "unreliable (per-filter time below the start-up jitter)"
@@ -387,14 +435,19 @@ def bench_surface(opts, surface, out_rows, fig_points):
                 if len(ts) < 1:
                     row["status"] = "garbage"
                 else:
-                    med = statistics.median(ts)
-                    row.update({"peer_ns_per_vertex": fmt(1e9 * med / nv), "peer_ns_min": fmt(1e9 * ts[0] / nv),
-                                "peer_ns_max": fmt(1e9 * ts[-1] / nv)})
+                    med = statistics.median(ts)   # seconds per vertex (of the timed vertices)
+                    row.update({"peer_ns_per_vertex": fmt(1e9 * med), "peer_ns_min": fmt(1e9 * ts[0]),
+                                "peer_ns_max": fmt(1e9 * ts[-1])})
                     row["peer_spread"] = fmt(ts[-1] / ts[0], "%.3f") if ts[0] > 0 else "-"
                     if ot and ot["repeats"] != str(len(ts)):
                         row["runs"] = "%d/%s" % (len(ts), ot["repeats"])
                     if times.get(key + ":cpu"):
-                        row["peer_cpu_ns_per_vertex"] = fmt(1e9 * statistics.median(times[key + ":cpu"]) / nv)
+                        row["peer_cpu_ns_per_vertex"] = fmt(1e9 * statistics.median(times[key + ":cpu"]))
+                    if info.get("subset"):
+                        row["notes"] = ("timed on the %s vertices 0, %d, 2 x %d, ... (one process, %d passes); "
+                                        "peer_rms over the %s of them in the complete-support mask"
+                                        % (info["timed"], opts["cgal_stride"], opts["cgal_stride"], len(ts),
+                                           sc.get((name, q), ("", "", "?"))[2]))
             if (name, q) in sc:
                 row["peer_rms"], row["peer_nonfinite"] = "%.6e" % sc[(name, q)][0], sc[(name, q)][1]
             try:
@@ -503,7 +556,8 @@ def figure(opts, points, nv):
 # ---- run -----------------------------------------------------------------------------
 def cmd_run(argv):
     opts = {"harness": None, "bench": None, "work": None, "o": None, "cgal": None, "figure": None,
-            "surfaces": "expgraph,torus", "vertices": "1e6", "runs": "5", "peers": "cgal,vtk,meshlab"}
+            "surfaces": "expgraph,torus", "vertices": "1e6", "runs": "5", "peers": "cgal,vtk,meshlab",
+            "cgal-stride": "20"}
     check, i = False, 0
     opts["keep"] = False
     while i < len(argv):
@@ -515,7 +569,7 @@ def cmd_run(argv):
             opts["keep"] = True
             i += 1
         elif a in ("--harness", "--bench", "--work", "-o", "--cgal", "--figure", "--surfaces", "--vertices",
-                   "--runs", "--peers"):
+                   "--runs", "--peers", "--cgal-stride"):
             if i + 1 >= len(argv):
                 fail("%s needs a value" % a)
             opts[a.lstrip("-")] = argv[i + 1]
@@ -536,10 +590,11 @@ def cmd_run(argv):
     try:
         opts["vertices"] = float(opts["vertices"])
         opts["runs"] = int(opts["runs"])
+        opts["cgal_stride"] = int(opts["cgal-stride"])
     except ValueError:
-        fail("--vertices wants a number, --runs an integer")
-    if not 100 <= opts["vertices"] <= 1e8 or not 1 <= opts["runs"] <= 64:
-        fail("--vertices in [100, 1e8], --runs in [1, 64]")
+        fail("--vertices wants a number, --runs and --cgal-stride integers")
+    if not 100 <= opts["vertices"] <= 1e8 or not 1 <= opts["runs"] <= 64 or not 1 <= opts["cgal_stride"] <= 1000:
+        fail("--vertices in [100, 1e8], --runs in [1, 64], --cgal-stride in [1, 1000]")
     opts["surfaces"] = peers.split_list(opts["surfaces"])
     opts["peers"] = peers.split_list(opts["peers"])
     for s in opts["surfaces"]:
@@ -574,8 +629,10 @@ def cmd_run(argv):
         f.write("# bench-peers: %s, %d cores; grid sampler, rho 0.3, seed 1, h = sqrt(area / %.0f); %d runs; "
                 "ours: bin/bench --mesh, one thread, wall time of compute; peers: their own timers (peer_timer); "
                 "ratio = peer median / ours median; spread = max / min; rms over each method's complete-support "
-                "mask; load average %s before, %s after; %.0f s\n"
-                % (cpu, os.cpu_count() or 0, opts["vertices"], opts["runs"], load0, loadavg(), time.time() - t_start))
+                "mask (CGAL: the part of it in its timed subset, every %d-th vertex); load average %s before, "
+                "%s after; %.0f s\n"
+                % (cpu, os.cpu_count() or 0, opts["vertices"], opts["runs"], opts["cgal_stride"], load0, loadavg(),
+                   time.time() - t_start))
         f.write("\t".join(COLUMNS) + "\n")
         for r in rows:
             f.write("\t".join(str(r[c]) for c in COLUMNS) + "\n")

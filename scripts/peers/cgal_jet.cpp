@@ -13,6 +13,23 @@
  *   (Monge_via_jet_fitting::operator() per vertex), steady_clock; reading the mesh,
  *   gathering the two-ring and writing are outside it.
  *
+ *   cgal_jet IN.off OUT.tsv TIMES.tsv --subset STRIDE RUNS
+ *
+ * The timing mode of the side-by-side benchmark (scripts/peers/bench_peers.py,
+ * docs/peers.md "Side by side in make bench"): after the one mesh load, RUNS passes
+ * over the fixed subset of vertices 0, STRIDE, 2 STRIDE, ... (every STRIDE-th in the
+ * file's order, so boundary vertices come in proportion), each pass fitting both
+ * degrees at every subset vertex exactly as the full run does; the two-rings are
+ * gathered once, before the passes, outside every timer.  OUT.tsv: as above, the
+ * subset's values (every pass gives the same, which is checked) and "nan" at every
+ * other vertex.  TIMES.tsv: "name run seconds cpu_seconds vertices stride", one row
+ * per degree and pass: seconds timed as above (steady_clock around each operator()
+ * call, summed), cpu_seconds the process's CPU time (CLOCK_PROCESS_CPUTIME_ID) of
+ * the whole pass of that degree (the fits and the few conversions after each),
+ * vertices the subset's size.  A fit's cost depends only on its point set, not on
+ * how many other vertices are fitted, so the subset's time per vertex estimates the
+ * full run's (measured against it: docs/peers.md).  STRIDE 1 times every vertex.
+ *
  * The point set of vertex P is P plus every vertex within two edges of P (the
  * two-ring, as the harness's jet2/jet3, FIT_HOOD_RING2_CENTRE), in no particular
  * order (the least squares fit does not depend on it).
@@ -34,6 +51,7 @@
 #include <CGAL/Monge_via_jet_fitting.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -123,8 +141,18 @@ static void fit_one(const std::vector<Point> &pts, int degree, const Vector &mno
 
 int main(int argc, char **argv)
 {
-    if (argc != 4) {
-        std::fprintf(stderr, "usage: cgal_jet IN.off OUT.tsv TIMES.tsv\n");
+    long stride = 0, runs = 0;
+    if (argc == 7 && std::strcmp(argv[4], "--subset") == 0) {
+        char *e1, *e2;
+        stride = std::strtol(argv[5], &e1, 10);
+        runs = std::strtol(argv[6], &e2, 10);
+        if (*e1 || *e2 || stride < 1 || runs < 1 || runs > 100) {
+            std::fprintf(stderr, "cgal_jet: --subset wants STRIDE >= 1 and RUNS in [1, 100], not '%s' '%s'\n",
+                         argv[5], argv[6]);
+            return 2;
+        }
+    } else if (argc != 4) {
+        std::fprintf(stderr, "usage: cgal_jet IN.off OUT.tsv TIMES.tsv [--subset STRIDE RUNS]\n");
         return 2;
     }
     std::vector<Point> p;
@@ -160,7 +188,15 @@ int main(int argc, char **argv)
     res[1].resize(nv);
     std::vector<int> mark(nv, -1), ring;
     std::vector<Point> pts;
-    for (size_t v = 0; v < nv; v++) {
+    std::vector<size_t> sub_v, sub_off(1, 0);   /* --subset: vertices, offsets into sub_pts */
+    std::vector<Point> sub_pts;
+    const Result none = {std::nan(""), std::nan(""), std::nan(""), std::nan(""),
+                         {std::nan(""), std::nan(""), std::nan("")}, {std::nan(""), std::nan(""), std::nan("")}};
+    if (stride) {
+        res[0].assign(nv, none);
+        res[1].assign(nv, none);
+    }
+    for (size_t v = 0; v < nv; v += stride ? (size_t) stride : 1) {
         /* the two-ring of v, v included, each vertex once */
         ring.clear();
         ring.push_back((int) v);
@@ -179,8 +215,37 @@ int main(int argc, char **argv)
         }
         pts.clear();
         for (int w : ring) pts.push_back(p[w]);
-        for (int d = 0; d < 2; d++) fit_one(pts, degrees[d], mnormal[v], res[d][v], secs[d]);
+        if (stride) {   /* the subset's point sets, kept for the passes */
+            sub_v.push_back(v);
+            sub_off.push_back(sub_off.back() + pts.size());
+            sub_pts.insert(sub_pts.end(), pts.begin(), pts.end());
+        } else
+            for (int d = 0; d < 2; d++) fit_one(pts, degrees[d], mnormal[v], res[d][v], secs[d]);
     }
+
+    /* --subset: RUNS passes over the kept point sets, per degree */
+    struct pass { int degree; long run; double secs, cpu; };
+    std::vector<pass> passes;
+    for (long r = 0; r < runs; r++)
+        for (int d = 0; d < 2; d++) {
+            double s = 0.0;
+            struct timespec c0, c1;
+            clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+            for (size_t i = 0; i < sub_v.size(); i++) {
+                pts.assign(sub_pts.begin() + (long) sub_off[i], sub_pts.begin() + (long) sub_off[i + 1]);
+                Result rr;
+                fit_one(pts, degrees[d], mnormal[sub_v[i]], rr, s);
+                Result &keep = res[d][sub_v[i]];
+                if (r == 0)
+                    keep = rr;
+                else if (!(rr.H == keep.H || (std::isnan(rr.H) && std::isnan(keep.H))))
+                    die("--subset: vertex " + std::to_string(sub_v[i]) + " fitted differently in pass " +
+                        std::to_string(r + 1));
+            }
+            clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+            passes.push_back({degrees[d], r + 1, s,
+                              (double) (c1.tv_sec - c0.tv_sec) + 1e-9 * (double) (c1.tv_nsec - c0.tv_nsec)});
+        }
 
     FILE *out = std::fopen(argv[2], "w");
     if (!out) die(std::string(argv[2]) + ": cannot write");
@@ -204,8 +269,15 @@ int main(int argc, char **argv)
     if (std::fclose(out) != 0) die(std::string(argv[2]) + ": write error");
     FILE *tf = std::fopen(argv[3], "w");
     if (!tf) die(std::string(argv[3]) + ": cannot write");
-    std::fprintf(tf, "name\tseconds\tvertices\n");
-    for (int d = 0; d < 2; d++) std::fprintf(tf, "cgal_jet%d\t%.9g\t%zu\n", degrees[d], secs[d], nv);
+    if (!stride) {
+        std::fprintf(tf, "name\tseconds\tvertices\n");
+        for (int d = 0; d < 2; d++) std::fprintf(tf, "cgal_jet%d\t%.9g\t%zu\n", degrees[d], secs[d], nv);
+    } else {
+        std::fprintf(tf, "name\trun\tseconds\tcpu_seconds\tvertices\tstride\n");
+        for (const pass &ps : passes)
+            std::fprintf(tf, "cgal_jet%d\t%ld\t%.9g\t%.9g\t%zu\t%ld\n", ps.degree, ps.run, ps.secs, ps.cpu,
+                         sub_v.size(), stride);
+    }
     if (std::fclose(tf) != 0) die(std::string(argv[3]) + ": write error");
     return 0;
 }

@@ -111,13 +111,17 @@ test: peers-test
 BENCH_PEERS_SURFACES ?= expgraph torus
 BENCH_PEERS_VERTICES ?= 1e6
 BENCH_PEERS_RUNS     ?= 5
+# CGAL's jets (~20-50 us per vertex) are timed on every BENCH_PEERS_CGAL_STRIDE-th vertex
+# (cgal_jet --subset: one process, the runs as passes after one mesh load; 1 = all)
+BENCH_PEERS_CGAL_STRIDE ?= 20
 # (the CGAL driver's line apart from the run's, so that "make -n bench" runs nothing)
 bench-peers: $(BIN)/harness $(BIN)/bench
 	@if sh scripts/peers/setup.sh --check; then \
 	  $(MAKE) --no-print-directory B=$(B) BIN=$(BIN) $(PEER_CGAL) || exit 1; fi
 	$(BENCH_ENV) python3 scripts/peers/bench_peers.py run --if-installed --harness $(BIN)/harness \
 	    --bench $(BIN)/bench --cgal $(PEER_CGAL) --work $(PEER_B)/bench --surfaces '$(BENCH_PEERS_SURFACES)' \
-	    --vertices $(BENCH_PEERS_VERTICES) --runs $(BENCH_PEERS_RUNS) -o results/bench-peers.tsv \
+	    --vertices $(BENCH_PEERS_VERTICES) --runs $(BENCH_PEERS_RUNS) --cgal-stride $(BENCH_PEERS_CGAL_STRIDE) \
+	    -o results/bench-peers.tsv \
 	    --figure results/bench-peers.png
 bench: bench-peers
 ifneq ($(filter bench,$(MAKECMDGOALS)),)
