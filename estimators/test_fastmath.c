@@ -39,15 +39,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int fm_same(double a, double b)
-{
-    if (isnan(a) || isnan(b))
-        return isnan(a) && isnan(b);
-    uint64_t x, y;
-    memcpy(&x, &a, sizeof x);
-    memcpy(&y, &b, sizeof y);
-    return x == y;
-}
 
 /* |got - want| in ulps of want (the spacing of doubles at |want|; the smallest
  * subnormal at 0). */
@@ -192,7 +183,7 @@ static void test_fastmath_accuracy(void)
         g[t] = hx_atan2p(y[t], x[t]);
         double l = atan2(y[t], x[t]);
         if (special) {
-            special_bad += !fm_same(g[t], l);
+            special_bad += !tu_same_bits(g[t], l);
             continue;
         }
         main_path++;
@@ -208,7 +199,7 @@ static void test_fastmath_accuracy(void)
     }
     for (size_t t = 0; t + 1 < n; t += 2) {
         f2 q = hx_atan2p2(f2_set(y[t], y[t + 1]), f2_set(x[t], x[t + 1]));
-        lane2_bad += !fm_same(f2_lo(q), g[t]) + !fm_same(f2_hi(q), g[t + 1]);
+        lane2_bad += !tu_same_bits(f2_lo(q), g[t]) + !tu_same_bits(f2_hi(q), g[t + 1]);
     }
 #ifdef FAN_AVX
     if (fan_have_avx()) {
@@ -216,7 +207,7 @@ static void test_fastmath_accuracy(void)
             fm_lanes4(y + t, x + t, v + t);
         for (size_t t = 0; t + 3 < n; t += 4)
             for (int l = 0; l < 4; l++)
-                lane4_bad += !fm_same(v[t + (size_t) l], g[t + (size_t) l]);
+                lane4_bad += !tu_same_bits(v[t + (size_t) l], g[t + (size_t) l]);
     }
 #endif
     printf("fastmath: hx_atan2p on %ld main-path inputs: largest error %.3f ulp against libm's atan2, %.3f ulp "

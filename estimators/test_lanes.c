@@ -37,16 +37,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Same bits, NaN matching NaN (any payload). */
-static int lanes_same(double a, double b)
-{
-    if (isnan(a) || isnan(b))
-        return isnan(a) && isnan(b);
-    uint64_t x, y;
-    memcpy(&x, &a, sizeof x);
-    memcpy(&y, &b, sizeof y);
-    return x == y;
-}
 
 /* ---- the scalar formulas, one edge at a time ---- */
 
@@ -134,7 +124,7 @@ static size_t lanes_check_mesh(const mesh *m, const char *what)
     double *H = tu_run("tangent", m, n, 12345.0);
     for (size_t i = 0; H && i < m->nv; i++) {
         double want = ref_tangent(m, i, n);
-        bad += !lanes_same(H[i], want);
+        bad += !tu_same_bits(H[i], want);
         finite += isfinite(H[i]);
     }
     if (bad)
@@ -148,8 +138,8 @@ static size_t lanes_check_mesh(const mesh *m, const char *what)
         bad = 0;
         for (size_t i = 0; e && i < m->nv; i++) {
             vec3 want = ref_normal(kinds[k], m, i);
-            bad += !lanes_same(e[3 * i], want.x) || !lanes_same(e[3 * i + 1], want.y) ||
-                   !lanes_same(e[3 * i + 2], want.z);
+            bad += !tu_same_bits(e[3 * i], want.x) || !tu_same_bits(e[3 * i + 1], want.y) ||
+                   !tu_same_bits(e[3 * i + 2], want.z);
         }
         if (bad)
             printf("FAIL detail: %s: %s differs from the scalar formula at %ld of %zu vertices\n", what, names[k],
@@ -223,18 +213,18 @@ static void test_lanes_primitives(void)
         if (t % 50 == 0)
             v[t / 50 % 4] = t % 100 ? 0.0 : -0.0;
         f2 a = f2_set(v[0], v[1]), b = f2_set(v[2], v[3]);
-        bad += !lanes_same(f2_lo(f2_add(a, b)), v[0] + v[2]) || !lanes_same(f2_hi(f2_add(a, b)), v[1] + v[3]);
-        bad += !lanes_same(f2_lo(f2_sub(a, b)), v[0] - v[2]) || !lanes_same(f2_hi(f2_sub(a, b)), v[1] - v[3]);
-        bad += !lanes_same(f2_lo(f2_mul(a, b)), v[0] * v[2]) || !lanes_same(f2_hi(f2_mul(a, b)), v[1] * v[3]);
-        bad += !lanes_same(f2_lo(f2_div(a, b)), v[0] / v[2]) || !lanes_same(f2_hi(f2_div(a, b)), v[1] / v[3]);
-        bad += !lanes_same(f2_lo(f2_sqrt(f2_mul(a, a))), sqrt(v[0] * v[0])) ||
-               !lanes_same(f2_hi(f2_sqrt(f2_mul(a, a))), sqrt(v[1] * v[1]));
+        bad += !tu_same_bits(f2_lo(f2_add(a, b)), v[0] + v[2]) || !tu_same_bits(f2_hi(f2_add(a, b)), v[1] + v[3]);
+        bad += !tu_same_bits(f2_lo(f2_sub(a, b)), v[0] - v[2]) || !tu_same_bits(f2_hi(f2_sub(a, b)), v[1] - v[3]);
+        bad += !tu_same_bits(f2_lo(f2_mul(a, b)), v[0] * v[2]) || !tu_same_bits(f2_hi(f2_mul(a, b)), v[1] * v[3]);
+        bad += !tu_same_bits(f2_lo(f2_div(a, b)), v[0] / v[2]) || !tu_same_bits(f2_hi(f2_div(a, b)), v[1] / v[3]);
+        bad += !tu_same_bits(f2_lo(f2_sqrt(f2_mul(a, a))), sqrt(v[0] * v[0])) ||
+               !tu_same_bits(f2_hi(f2_sqrt(f2_mul(a, a))), sqrt(v[1] * v[1]));
         /* keep: the dropped lane adds nothing, even to a zero of either sign. */
         f2 k = f2_add(a, f2_keep(b, 0, 1));
-        bad += !lanes_same(f2_lo(k), v[0]) || !lanes_same(f2_hi(k), v[1] + v[3]);
+        bad += !tu_same_bits(f2_lo(k), v[0]) || !tu_same_bits(f2_hi(k), v[1] + v[3]);
         k = f2_add(a, f2_keep(b, 1, 0));
-        bad += !lanes_same(f2_lo(k), v[0] + v[2]) || !lanes_same(f2_hi(k), v[1]);
-        bad += !lanes_same(f2_lo(f2_add(f2_dup(-0.0), f2_keep(b, 0, 0))), -0.0);
+        bad += !tu_same_bits(f2_lo(k), v[0] + v[2]) || !tu_same_bits(f2_hi(k), v[1]);
+        bad += !tu_same_bits(f2_lo(f2_add(f2_dup(-0.0), f2_keep(b, 0, 0))), -0.0);
     }
     CHECK(bad == 0);
     gsl_rng_free(rng);

@@ -7,6 +7,7 @@
 #include "vec3.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -163,4 +164,14 @@ void tu_put_file(const char *path, const void *data, size_t n)
     HX_ASSERT(fp);
     HX_ASSERT(fwrite(data, 1, n, fp) == n);
     HX_ASSERT(fclose(fp) == 0);
+}
+
+int tu_same_bits(double a, double b)
+{
+    if (isnan(a) || isnan(b))
+        return isnan(a) && isnan(b);
+    uint64_t x, y;
+    memcpy(&x, &a, sizeof x);
+    memcpy(&y, &b, sizeof y);
+    return x == y;
 }

@@ -16,7 +16,8 @@
  * at its defaults, normals given to it when it takes one; returns its one output
  * array (nv, or nv by 3 for a normal; caller frees), prefilled with `fill` so that a
  * test can see unwritten slots, or NULL (a test failure) if the name is unknown.
- * tu_put_file: write n bytes to path (a test failure if it cannot).             */
+ * tu_put_file: write n bytes to path (a test failure if it cannot).
+ * tu_same_bits: a and b are the same double bit for bit, or both NaN (any payload). */
 #ifndef TEST_UTIL_H
 #define TEST_UTIL_H
 
@@ -29,5 +30,6 @@ mesh *tu_sphere(int level, double r);
 void tu_rigid(mesh *m, double s, double a, double b, double c, const double t[3]);
 double *tu_run(const char *name, const mesh *m, const double *normals, double fill);
 void tu_put_file(const char *path, const void *data, size_t n);
+int tu_same_bits(double a, double b);
 
 #endif
