@@ -12,6 +12,8 @@
 #include "hx.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #if defined(__GNUC__)
 #define COTAN_INLINE static inline __attribute__((always_inline))
@@ -29,7 +31,21 @@
  * of one per face; z is rescaled by exact powers of two when its size leaves
  * [2^-300, 2^300], so no factor can underflow it to zero.  Agrees with the sum of
  * atan2(|a x b|, <a, b>) to a few ulps of 2 pi (estimators/test_lsq.c).           */
-COTAN_INLINE int cotan_fan(const mesh *m, size_t i, cotan_sums *out, double *angles)
+/* k ? a : b bit for bit, without a branch (which obtuse case a face falls in
+ * follows no pattern on a perturbed mesh: as branches, the mixed-area rule cost
+ * about 40 ns per vertex in mispredictions).                                     */
+COTAN_INLINE double cotan_sel(int k, double a, double b)
+{
+    uint64_t ua, ub, mk = (uint64_t) 0 - (uint64_t) (k != 0);
+    memcpy(&ua, &a, sizeof ua);
+    memcpy(&ub, &b, sizeof ub);
+    ua = (ua & mk) | (ub & ~mk);
+    memcpy(&a, &ua, sizeof a);
+    return a;
+}
+
+/* mixed: form A_mixed (0: leave it 0, for the Voronoi loops, which do not read it). */
+COTAN_INLINE int cotan_fan(const mesh *m, size_t i, cotan_sums *out, double *angles, const int mixed)
 {
     if (m->vflag[i] != 0)
         return -1;
@@ -62,12 +78,9 @@ COTAN_INLINE int cotan_fan(const mesh *m, size_t i, cotan_sums *out, double *ang
         Av += vor;
         /* Mixed area: obtuse at P when <a,b> < 0, at Q_j or Q_{j+1} when its cot < 0. */
         double ab = v3_dot(a, b);
-        if (ab < 0.0)
-            Am += 0.25 * twice_area;
-        else if (cot_qj < 0.0 || cot_qj1 < 0.0)
-            Am += 0.125 * twice_area;
-        else
-            Am += vor;
+        if (mixed) /* the three candidates selected without a branch: the same value */
+            Am += cotan_sel(ab < 0.0, 0.25 * twice_area,
+                            cotan_sel((cot_qj < 0.0) | (cot_qj1 < 0.0), 0.125 * twice_area, vor));
         if (angles) {
             /* z *= <a, b> + i |a x b|; a passage into the lower half plane is a turn. */
             double nr = zr * ab - zi * twice_area, ni = zr * twice_area + zi * ab;
@@ -97,51 +110,73 @@ COTAN_INLINE int cotan_fan(const mesh *m, size_t i, cotan_sums *out, double *ang
 
 int cotan_vertex(const mesh *m, size_t i, cotan_sums *out)
 {
-    return cotan_fan(m, i, out, NULL);
+    return cotan_fan(m, i, out, NULL, 1);
 }
 
 int cotan_vertex_angles(const mesh *m, size_t i, cotan_sums *out, double *angles)
 {
-    return cotan_fan(m, i, out, angles);
+    return cotan_fan(m, i, out, angles, 1);
 }
 
 /* The area a vertex loop divides by: the walk's Voronoi or mixed area (the mixed
  * one is the Fig. 4 rule of mesh_need_mixed_area, summed over the same faces in
  * the same ring order, with the cross products taken at P: the two agree to
  * round-off, and the walk's costs nothing more).                               */
-static double cotan_area(const cotan_sums *c, int area)
+COTAN_INLINE double cotan_area(const cotan_sums *c, const int mixed)
 {
-    return area == COTAN_MIXED ? c->A_mixed : c->A_voronoi;
+    return mixed ? c->A_mixed : c->A_voronoi;
+}
+
+/* One vertex of each loop, mixed a constant at every call (0 or 1), so that the
+ * Voronoi loops do not form the mixed area at all.                              */
+COTAN_INLINE void cotan_mean_vertex(const mesh *m, est_out *out, size_t i, const int mixed)
+{
+    cotan_sums c;
+    if (cotan_fan(m, i, &c, NULL, mixed) != 0 || !(cotan_area(&c, mixed) > 0.0)) {
+        out->H[i] = (double) NAN;
+        return;
+    }
+    double norm = v3_norm(c.S) / (4.0 * cotan_area(&c, mixed));
+    /* S points against the normal where the surface bends away from it. */
+    out->H[i] = v3_dot(c.S, c.N) <= 0.0 ? norm : -norm;
+}
+
+COTAN_INLINE void cotan_defect_vertex(const mesh *m, est_out *out, size_t i, const int mixed)
+{
+    cotan_sums c;
+    double sum;
+    if (cotan_fan(m, i, &c, &sum, mixed) != 0 || !(cotan_area(&c, mixed) > 0.0)) {
+        out->K[i] = (double) NAN;
+        return;
+    }
+    /* Defect per unit area. */
+    out->K[i] = (2.0 * HX_PI - sum) / cotan_area(&c, mixed);
 }
 
 int cotan_mean_compute(const mesh *m, est_out *out, int area)
 {
+    if (area == COTAN_MIXED) {
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < (long) m->nv; i++) {
-        cotan_sums c;
-        if (cotan_fan(m, (size_t) i, &c, NULL) != 0 || !(cotan_area(&c, area) > 0.0)) {
-            out->H[i] = (double) NAN;
-            continue;
-        }
-        double norm = v3_norm(c.S) / (4.0 * cotan_area(&c, area));
-        /* S points against the normal where the surface bends away from it. */
-        out->H[i] = v3_dot(c.S, c.N) <= 0.0 ? norm : -norm;
+        for (long i = 0; i < (long) m->nv; i++)
+            cotan_mean_vertex(m, out, (size_t) i, 1);
+    } else {
+#pragma omp parallel for schedule(static)
+        for (long i = 0; i < (long) m->nv; i++)
+            cotan_mean_vertex(m, out, (size_t) i, 0);
     }
     return HX_OK;
 }
 
 int cotan_defect_compute(const mesh *m, est_out *out, int area)
 {
+    if (area == COTAN_MIXED) {
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < (long) m->nv; i++) {
-        cotan_sums c;
-        double sum;
-        if (cotan_fan(m, (size_t) i, &c, &sum) != 0 || !(cotan_area(&c, area) > 0.0)) {
-            out->K[i] = (double) NAN;
-            continue;
-        }
-        /* Defect per unit area. */
-        out->K[i] = (2.0 * HX_PI - sum) / cotan_area(&c, area);
+        for (long i = 0; i < (long) m->nv; i++)
+            cotan_defect_vertex(m, out, (size_t) i, 1);
+    } else {
+#pragma omp parallel for schedule(static)
+        for (long i = 0; i < (long) m->nv; i++)
+            cotan_defect_vertex(m, out, (size_t) i, 0);
     }
     return HX_OK;
 }
