@@ -471,6 +471,24 @@ static inline int ring_slot_of(const mesh *m, int v, int a)
     return -1;
 }
 
+/* The absolute ring slot whose face is face t seen from its corner c (slot j of
+ * v = f[3t+c] with Q_j = f[3t+(c+1)%3]), or -1 (no ring: a non-manifold vertex). */
+static inline long ring_slot_at(const mesh *m, size_t t, int c)
+{
+    const int *ft = m->f + 3 * t;
+    int j = ring_slot_of(m, ft[c], ft[(c + 1) % 3]);
+    return j < 0 ? -1 : (long) m->ring_off[ft[c]] + j;
+}
+
+/* Whether the rings a per-slot quantity needs exist (else reported: what). */
+static int rings_built(const mesh *m, const char *what)
+{
+    if (m->ring_off)
+        return 1;
+    HX_REPORT(HX_EINVAL, "%s asked for before the mesh's rings were built", what);
+    return 0;
+}
+
 /* Ring faces and corners: every slot "no face" first, then each face t, at each
  * corner c, writes itself (and c) into the slot of v = f[3t+c] whose ring entry is
  * a = f[3t+(c+1)%3]: the face is (v, Q_j, Q_{j+1}) = (v, a, f[3t+(c+2)%3]), so it
@@ -482,24 +500,20 @@ static void *fill_ring_face(mesh *m, struct mesh_derived *d)
 {
     if (d->ring_face)
         return d->ring_face;
-    if (!m->ring_off) {
-        HX_REPORT(HX_EINVAL, "ring faces asked for before the mesh's rings were built");
+    if (!rings_built(m, "ring faces"))
         return NULL;
-    }
     size_t ns = (size_t) m->ring_off[m->nv];
     int *rf = hx_alloc(ns ? ns : 1, sizeof *rf, "ring faces");
     if (!rf)
         return NULL;
     for (size_t j = 0; j < ns; j++)
         rf[j] = -1;
-    for (size_t t = 0; t < m->nf; t++) {
-        const int *ft = m->f + 3 * t;
+    for (size_t t = 0; t < m->nf; t++)
         for (int c = 0; c < 3; c++) {
-            int j = ring_slot_of(m, ft[c], ft[(c + 1) % 3]);
-            if (j >= 0)
-                rf[m->ring_off[ft[c]] + j] = (int) t;
+            long k = ring_slot_at(m, t, c);
+            if (k >= 0)
+                rf[k] = (int) t;
         }
-    }
     d->fills++;
     return d->ring_face = rf;
 }
@@ -508,23 +522,19 @@ static void *fill_ring_corner(mesh *m, struct mesh_derived *d)
 {
     if (d->ring_corner)
         return d->ring_corner;
-    if (!m->ring_off) {
-        HX_REPORT(HX_EINVAL, "ring corners asked for before the mesh's rings were built");
+    if (!rings_built(m, "ring corners"))
         return NULL;
-    }
     size_t ns = (size_t) m->ring_off[m->nv];
     unsigned char *rc = hx_alloc(ns ? ns : 1, 1, "ring corners");
     if (!rc)
         return NULL;
     memset(rc, MESH_NO_CORNER, ns);
-    for (size_t t = 0; t < m->nf; t++) {
-        const int *ft = m->f + 3 * t;
+    for (size_t t = 0; t < m->nf; t++)
         for (int c = 0; c < 3; c++) {
-            int j = ring_slot_of(m, ft[c], ft[(c + 1) % 3]);
-            if (j >= 0)
-                rc[m->ring_off[ft[c]] + j] = (unsigned char) c;
+            long k = ring_slot_at(m, t, c);
+            if (k >= 0)
+                rc[k] = (unsigned char) c;
         }
-    }
     d->fills++;
     return d->ring_corner = rc;
 }
@@ -540,10 +550,8 @@ static void *fill_mixed_area(mesh *m, struct mesh_derived *d)
 {
     if (d->mixed_area)
         return d->mixed_area;
-    if (!m->ring_off) {
-        HX_REPORT(HX_EINVAL, "mixed areas asked for before the mesh's rings were built");
+    if (!rings_built(m, "mixed areas"))
         return NULL;
-    }
     const unsigned char *rc = fill_ring_corner(m, d);
     double *a = rc ? hx_alloc(m->nv ? m->nv : 1, sizeof *a, "mixed areas") : NULL;
     if (!a)

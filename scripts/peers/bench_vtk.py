@@ -59,13 +59,7 @@ def main():
             c.Update()
             times.append((name, r + 1, time.perf_counter() - t0, time.process_time() - c0))
             if r == runs - 1:
-                out = c.GetOutput()
-                if out.GetNumberOfPoints() != len(pts):
-                    fail("vtkCurvatures returned %d points for %d" % (out.GetNumberOfPoints(), len(pts)))
-                arr = out.GetPointData().GetScalars()
-                if arr is None:
-                    fail("vtkCurvatures returned no scalars")
-                values[name] = [arr.GetValue(i) for i in range(len(pts))]
+                values[name] = vtk_curv.curvature_values(c, len(pts), fail)
             del c
 
     with open(sys.argv[2] + ".tmp", "w") as f:

@@ -85,6 +85,18 @@ def build_polydata(vtk, pts, faces):
     return poly
 
 
+def curvature_values(c, n, fail_with=fail):
+    """The per-point curvatures of an updated vtkCurvatures c over n points (a list),
+    or fail_with(reason) when it returned another point count or no scalars."""
+    out = c.GetOutput()
+    if out.GetNumberOfPoints() != n:
+        fail_with("vtkCurvatures returned %d points for %d" % (out.GetNumberOfPoints(), n))
+    arr = out.GetPointData().GetScalars()
+    if arr is None:
+        fail_with("vtkCurvatures returned no scalars")
+    return [arr.GetValue(i) for i in range(n)]
+
+
 def main():
     if len(sys.argv) != 4:
         sys.stderr.write("usage: vtk_curv.py IN.off OUT.tsv TIMES.tsv\n")
@@ -104,13 +116,7 @@ def main():
         t0 = time.perf_counter()
         c.Update()
         times[name] = time.perf_counter() - t0
-        out = c.GetOutput()
-        if out.GetNumberOfPoints() != len(pts):
-            fail("vtkCurvatures returned %d points for %d" % (out.GetNumberOfPoints(), len(pts)))
-        arr = out.GetPointData().GetScalars()
-        if arr is None:
-            fail("vtkCurvatures returned no scalars")
-        values[name] = [arr.GetValue(i) for i in range(len(pts))]
+        values[name] = curvature_values(c, len(pts))
 
     with open(sys.argv[2], "w") as f:
         f.write("vertex\tvtk_H\tvtk_K\n")
