@@ -7,7 +7,7 @@
 #                         touch floor; every sampler's sample+build at 1e5 and 1e6):
 #                         results/bench.tsv, results/bench.png/.pdf, results/bench-table1.tsv
 #                         (Table 1's timing column); exponents and targets (at 1e6 and
-#                         1e7) on stdout; 491-580 s near idle (load 1-1.2) and 721 s at
+#                         1e7) on stdout; 479-580 s near idle (load 1-1.2) and 721 s at
 #                         a load of 5-7 from other jobs, in a whole make bench (the old
 #                         plan, 5 runs for the other rows up to 1e6 and 3 all-threads
 #                         runs at 1e7: 1513 s at a load of 4-6); 284 s of it are the
@@ -33,7 +33,7 @@
 #                         prints one line saying they were skipped (docs/peers.md).
 #                         It took 223 s at 1e6 vertices near idle and 301 s at a load of
 #                         2-4 (the old scheme, 5 CGAL processes and 10 MeshLab runs per
-#                         surface: 1164 s at 3.7-4.0); the whole make bench 773-805 s
+#                         surface: 1164 s at 3.7-4.0); the whole make bench 738-805 s
 #                         (13 minutes) near idle, 1025 s loaded; the timing of CGAL on a
 #                         subset is measured against the full run in docs/peers.md;
 #                         BENCH_PEERS_SURFACES=expgraph halves the peer part

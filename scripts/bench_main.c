@@ -51,8 +51,8 @@
  * would take more than 4 --budget, as the point sets do at 1e6); a sampler that
  * does not support the surface is left out with a note on stdout (and a row with
  * status "unsupported").  --no-samplers skips this step.
- * With these defaults bin/bench's table took 491 s on this 2-core machine (load ~1;
- * the whole make bench with the peers, on a fresh clone with the build, 773 s).
+ * With these defaults bin/bench's table took 479 s on this 2-core machine (load ~1;
+ * the whole make bench with the peers, on a fresh clone with the build, 738 s).
  *
  * Memory, bytes per vertex:
  *   bytes_per_vertex (model) = the arrays a study of that estimator's quantities
