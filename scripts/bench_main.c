@@ -32,10 +32,15 @@
  * scheduler delays shows most), R = 5 (--repeats and --repeats-large); fewer when
  * the first run shows that R runs would exceed --budget seconds (default 6), but
  * never below 5 (BENCH_MINRUNS) unless R itself is smaller for every row a target
- * judges (one thread: the touch floor, sample+build and every estimator with a
- * target below, at every size, 1e7 included).  The rows no target judges (rings,
- * truth, estimators without a target, every all-threads row) may drop to 3
- * (BENCH_SLOWRUNS) under the budget and get 3 at N >= 1e6 (--few-from); the
+ * of the performance issue judges (one thread: the touch floor, sample+build and
+ * every estimator with perf = 1 below, at every size, 1e7 included) and for the
+ * rows of issue 7's targets alone (perf = 0: the tangent variants and the Taubin
+ * tensors) below --large; those get 3 (BENCH_SLOWRUNS) from --large on, a median of
+ * three as issue 7 asks.  The rows no target judges (rings, truth, estimators
+ * without a target, every all-threads row) get 3 (BENCH_SLOWRUNS) at N >= 1e6
+ * (--few-from), and the estimators' of those as many as fit the budget, at least
+ * one (bsw, taking 3 s per run at 1e6, runs once; the fast one-ring estimators,
+ * whose two-thread speed-up a target judges, keep their 3); the
  * all-threads rows of the estimators at N >= 5e6 (--large, which also sets where
  * --repeats-large and --skip-slow apply) get one run (BENCH_LARGEALLRUNS; their
  * repeats column says so).  So make bench stays near ten minutes.  At sizes
@@ -47,8 +52,9 @@
  * Samplers (with the default sizes, or --sampler-sizes): every sampler of the
  * registry samples and builds the same surface at N = 1e5 and 1e6, R runs with one
  * thread, h chosen from each sampler's plan so that its mesh has about N vertices:
- * rows "sample+build:NAME" of kind "sampler" (BENCH_SLOWRUNS = 3 runs only when 5
- * would take more than 4 --budget, as the point sets do at 1e6); a sampler that
+ * rows "sample+build:NAME" of kind "sampler" (as many of the R runs as fit
+ * --budget, at least one: the point sets get one at 1e6, where a mesh takes 6 and
+ * 10 s; no target judges them); a sampler that
  * does not support the surface is left out with a note on stdout (and a row with
  * status "unsupported").  --no-samplers skips this step.
  * With these defaults bin/bench's table took 479 s on this 2-core machine (load ~1;
@@ -700,16 +706,18 @@ static int bench_size(const bench_opts *bo, double N, double *prev_ns)
                                      thr[c]);
             row->bytes_model = model;
             /* Five runs at least for every row a target judges (one thread, a
-             * target of issue 7 or of the performance issue, or the touch floor),
-             * at every size.  The rows no target judges (all threads, estimators
-             * without a target) may get BENCH_SLOWRUNS when five would not fit the
-             * budget, get that many at N >= --few-from (1e6), and the all-threads
-             * rows at N >= --large (5e6) one run (BENCH_LARGEALLRUNS), so that make
-             * bench stays near ten minutes.                                        */
-            int judged = c == 0 && target_level(ename) > 0;
-            int min_runs = judged ? BENCH_MINRUNS : BENCH_SLOWRUNS;
+             * target of the performance issue or the touch floor, at every size;
+             * a target of issue 7 alone below --large, three runs from there on).
+             * The rows no target judges (all threads, estimators without a
+             * target) get BENCH_SLOWRUNS at N >= --few-from (1e6), as many of
+             * those as fit the budget (at least one), and the all-threads rows at
+             * N >= --large (5e6) one run (BENCH_LARGEALLRUNS), so that make bench
+             * stays near ten minutes.                                              */
+            int level = c == 0 ? target_level(ename) : 0;
+            int judged = level == 2 || (level == 1 && !large);
+            int min_runs = judged ? BENCH_MINRUNS : level == 1 ? BENCH_SLOWRUNS : 1;
             int Rc = judged || R <= BENCH_SLOWRUNS ? R : c > 0 && large ? BENCH_LARGEALLRUNS
-                     : N >= bo->fewn ? BENCH_SLOWRUNS : R;
+                     : level == 1 || N >= bo->fewn ? BENCH_SLOWRUNS : R;
             rc = time_estimator(&list[k], m, exact_n, &o, thr[c], Rc, bo->budget, min_runs, row);
             if (c == 0)
                 prev_ns[k] = row->med;
@@ -781,13 +789,14 @@ static int bench_samplers(const bench_opts *bo)
                 if ((rc = samp_mesh(sm, sf, par, &so, NULL, &m, &info)) != 0)
                     return rc;
                 t[r] = hx_now() - t0;
-                /* Samplers that take seconds per mesh (the point sets at 1e6) get
-                 * BENCH_SLOWRUNS runs: make bench must stay near ten minutes.     */
-                if (r == 0) {
-                    runs = runs_for(R, t[0], bo->budget);
-                    if (t[0] * runs > 4.0 * bo->budget)
-                        runs = R < BENCH_SLOWRUNS ? R : BENCH_SLOWRUNS;
-                }
+                /* As many runs as fit the budget, at least one: no target judges
+                 * the point sets, which take seconds per mesh at 1e6 (6 and 10 s:
+                 * one run each, far above the timer's resolution; the repeats
+                 * column says how many ran), and make bench must stay near ten
+                 * minutes.  The grid-based samplers (issue 10: >= 2 M vertices per
+                 * second) take 0.07 s per mesh at 1e6, so they always get R.      */
+                if (r == 0)
+                    runs = runs_for_min(R, t[0], bo->budget, 1);
             }
             for (int r = 0; r < runs; r++)
                 t[r] *= 1e9 / (double) m->nv;
@@ -1322,7 +1331,7 @@ int main(int argc, char **argv)
         case 'r': if (opt_int("--repeats", optarg, 1, BENCH_MAXREP, &bo.repeats)) return 2; break;
         case 'R': if (opt_int("--repeats-large", optarg, 1, BENCH_MAXREP, &bo.repeats_large)) return 2; break;
         case 'S': if (opt_int("--repeats-small", optarg, 1, BENCH_MAXREP, &bo.repeats_small)) return 2; break;
-        case 'b': if (num_double("bench: --budget", optarg, 1e-3, 1e6, &bo.budget)) return 2; break;
+        case 'b': if (num_double("bench: --budget", optarg, 1e-9, 1e6, &bo.budget)) return 2; break;
         case 'k': if (num_double("bench: --skip-slow", optarg, 0.0, 1e9, &bo.skip_slow)) return 2; break;
         case 'y': snprintf(bo.only, sizeof bo.only, "%s", optarg); break;
         case 'E':

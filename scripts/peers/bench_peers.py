@@ -6,7 +6,7 @@
     bench_peers.py run --harness BIN/harness --bench BIN/bench --work DIR -o TABLE.tsv
                        [--cgal PROGRAM] [--figure OUT.png] [--surfaces expgraph,torus]
                        [--vertices N] [--runs R] [--peers cgal,vtk,meshlab]
-                       [--cgal-stride S] [--if-installed] [--keep]
+                       [--cgal-stride S] [--meshlab-copies C] [--if-installed] [--keep]
     bench_peers.py meshlab IN.off OUTDIR RUNS     (MeshLab's part, under run's Xvfb)
 
 run: for each surface (default the perturbed exp graph and the torus, rho = 0.3,
@@ -32,7 +32,9 @@ the same positions (%.17g, exact), and then, one after the other on that mesh:
   vtk       scripts/peers/bench_vtk.py: vtkCurvatures.Update() R times per type
             (time.perf_counter, as scripts/peers/vtk_curv.py), polydata built once
   meshlab   meshlabserver, which has no timer of its own (cmd_meshlab): per timed
-            filter one run with C = max(R, 2) executions of it (the last after a
+            filter one run with C executions of it (--meshlab-copies, default 3; the
+            filter takes 1.4 to 4.3 s per execution at 1e6 vertices, the duplicate's
+            run-to-run jitter 0.07 s, so three give the time to about 1%; the last after a
             "Duplicate Current layer", both layers saved: they give the values, H
             and K for the principal-directions filter) and, before and after them,
             two runs of the duplicate alone (wall(0)); the time per filter is
@@ -231,7 +233,7 @@ def peer_meshlab(opts, off, nv, work, R):
     if not ml:
         raise peers.PeerError("missing", "meshlab not installed")
     peers.start_xvfb()   # one X server for every MeshLab run of this process (peers.py)
-    cmd = [sys.executable, os.path.abspath(__file__), "meshlab", off, work, str(R)]
+    cmd = [sys.executable, os.path.abspath(__file__), "meshlab", off, work, str(opts["meshlab_copies"])]
     peers.run_peer(cmd, "meshlab")
     v1 = os.path.join(work, "meshlab-1.tsv")
     v2 = os.path.join(work, "meshlab-2.tsv")
@@ -557,7 +559,7 @@ def figure(opts, points, nv):
 def cmd_run(argv):
     opts = {"harness": None, "bench": None, "work": None, "o": None, "cgal": None, "figure": None,
             "surfaces": "expgraph,torus", "vertices": "1e6", "runs": "5", "peers": "cgal,vtk,meshlab",
-            "cgal-stride": "20"}
+            "cgal-stride": "20", "meshlab-copies": "3"}
     check, i = False, 0
     opts["keep"] = False
     while i < len(argv):
@@ -569,7 +571,7 @@ def cmd_run(argv):
             opts["keep"] = True
             i += 1
         elif a in ("--harness", "--bench", "--work", "-o", "--cgal", "--figure", "--surfaces", "--vertices",
-                   "--runs", "--peers", "--cgal-stride"):
+                   "--runs", "--peers", "--cgal-stride", "--meshlab-copies"):
             if i + 1 >= len(argv):
                 fail("%s needs a value" % a)
             opts[a.lstrip("-")] = argv[i + 1]
@@ -591,10 +593,12 @@ def cmd_run(argv):
         opts["vertices"] = float(opts["vertices"])
         opts["runs"] = int(opts["runs"])
         opts["cgal_stride"] = int(opts["cgal-stride"])
+        opts["meshlab_copies"] = int(opts["meshlab-copies"])
     except ValueError:
-        fail("--vertices wants a number, --runs and --cgal-stride integers")
-    if not 100 <= opts["vertices"] <= 1e8 or not 1 <= opts["runs"] <= 64 or not 1 <= opts["cgal_stride"] <= 1000:
-        fail("--vertices in [100, 1e8], --runs in [1, 64], --cgal-stride in [1, 1000]")
+        fail("--vertices wants a number, --runs, --cgal-stride and --meshlab-copies integers")
+    if not 100 <= opts["vertices"] <= 1e8 or not 1 <= opts["runs"] <= 64 or not 1 <= opts["cgal_stride"] <= 1000 \
+            or not 2 <= opts["meshlab_copies"] <= 64:
+        fail("--vertices in [100, 1e8], --runs in [1, 64], --cgal-stride in [1, 1000], --meshlab-copies in [2, 64]")
     opts["surfaces"] = peers.split_list(opts["surfaces"])
     opts["peers"] = peers.split_list(opts["peers"])
     for s in opts["surfaces"]:

@@ -27,11 +27,12 @@
 #   meshlab_values (peers installed) the six MeshLab quantities bench_peers.py took
 #              from its timed runs' layers equal, digit for digit, those of peers.py's
 #              single run per quantity (peers.py meshlab --untimed) on the same mesh
-#   plan       (always) bin/bench's run plan at a size >= --few-from and --large with a
-#              budget too small for any repeat: 5 runs for each row a target judges
-#              (one thread: sample+build, touch, tangent, taubin), 3 for the rows no
-#              target judges (rings, truth, iccm, sample+build on all threads), 1 for
-#              the estimators' all-threads rows
+#   plan       (always) bin/bench's run plan at a size >= --few-from, at and below
+#              --large, with a budget too small for any repeat: 5 runs for each row a
+#              target of the performance issue judges (one thread: sample+build, touch,
+#              tangent), 5 / 3 below / at --large for issue 7's (taubin), 3 for the
+#              rows no target judges (rings, truth, sample+build on all threads), 1 for
+#              the estimators' rows no target judges (iccm, all threads)
 #   skipped    (always) with HX_NO_PEERS=1, --if-installed prints the one line
 #              "bench: peer timing skipped ..." and writes no table
 #   missing    (always) with HX_NO_PEERS=1 and no --if-installed: every pair's row
@@ -75,8 +76,8 @@ for r in rows:
     ml = r["peer"].startswith("meshlab")
     if r["status"] != "ok" and not (ml and r["status"].startswith("unreliable")):
         print("%s: status %s (%s)" % (name, r["status"], r["notes"])); sys.exit()
-    if r["runs"] != "5":
-        print("%s: runs %s, not 5" % (name, r["runs"])); sys.exit()
+    if r["runs"] != ("3" if ml else "5"):   # MeshLab: --meshlab-copies, default 3
+        print("%s: runs %s, not %s" % (name, r["runs"], "3" if ml else "5")); sys.exit()
     if r["peer_timed_vertices"] != r["vertices"]:
         print("%s: %s timed vertices of %s" % (name, r["peer_timed_vertices"], r["vertices"])); sys.exit()
     o = float(r["ours_ns_per_vertex"])
@@ -203,18 +204,31 @@ else
 fi
 
 # ---- bin/bench's run plan (no peers needed) -------------------------------------------
-# At a size >= --few-from and >= --large with a budget too small for any repeat: every
-# row a target judges keeps 5 runs, the rows no target judges get 3, the estimators'
-# all-threads rows 1 (scripts/bench_main.c, the R rules).
-if "$bin/bench" --sizes 2e4 --large 2e4 --few-from 2e4 --repeats-small 5 --budget 1e-3 --threads 2 --no-samplers \
-       --only sample+build,rings,truth,touch,tangent,taubin,iccm -o "$tmp/plan.tsv" >/dev/null 2>"$tmp/err"; then
-    got=$(awk -F'\t' '!/^#/ && NR > 1 && $1 != "estimator" {printf "%s/%s=%s ", $1, $5, $6}' "$tmp/plan.tsv")
-    want="sample+build/1=5 sample+build/2=3 rings/1=3 truth/2=3 touch/1=5 touch/2=1 iccm/1=3 iccm/2=1 tangent/1=5 tangent/2=1 taubin/1=5 taubin/2=1 "
-    sorted() { printf '%s\n' $1 | sort | tr '\n' ' '; }
-    if [ "$(sorted "$got")" = "$(sorted "$want")" ]; then ok plan; else bad plan "runs $(sorted "$got"), want $(sorted "$want")"; fi
-else
-    bad plan "bench failed: $(tail -n 1 "$tmp/err")"
-fi
+# At a size >= --few-from with a budget too small for any repeat: every row a target of
+# the performance issue judges keeps 5 runs (one thread: sample+build, touch, tangent),
+# a row of issue 7's targets alone (taubin) 5 below --large and 3 from there on, the
+# estimators' rows no target judges (iccm, every all-threads row) as many as fit the
+# budget, so 1, the others no target judges 3 (rings, truth, sample+build on all
+# threads) (scripts/bench_main.c, the R rules).  Once at --large (taubin/1=3), once
+# below it (taubin/1=5).
+plan_ok=1
+for large in 2e4 1e9; do
+    if [ "$large" = 2e4 ]; then tau=3; else tau=5; fi
+    if "$bin/bench" --sizes 2e4 --large $large --few-from 2e4 --repeats-small 5 --budget 1e-9 --threads 2 --no-samplers \
+           --only sample+build,rings,truth,touch,tangent,taubin,iccm -o "$tmp/plan.tsv" >/dev/null 2>"$tmp/err"; then
+        got=$(awk -F'\t' '!/^#/ && NR > 1 && $1 != "estimator" {printf "%s/%s=%s ", $1, $5, $6}' "$tmp/plan.tsv")
+        want="sample+build/1=5 sample+build/2=3 rings/1=3 truth/2=3 touch/1=5 touch/2=1 iccm/1=1 iccm/2=1 tangent/1=5 tangent/2=1 taubin/1=$tau taubin/2=1 "
+        sorted() { printf '%s\n' $1 | sort | tr '\n' ' '; }
+        if [ "$(sorted "$got")" != "$(sorted "$want")" ]; then
+            plan_ok=0
+            bad plan "--large $large: runs $(sorted "$got"), want $(sorted "$want")"
+        fi
+    else
+        plan_ok=0
+        bad plan "bench --large $large failed: $(tail -n 1 "$tmp/err")"
+    fi
+done
+[ $plan_ok = 1 ] && ok plan
 
 # ---- without them ------------------------------------------------------------------
 out=$(HX_NO_PEERS=1 bp --if-installed --work "$tmp/n" -o "$tmp/n.tsv" 2>&1)

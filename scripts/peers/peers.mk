@@ -114,6 +114,9 @@ BENCH_PEERS_RUNS     ?= 5
 # CGAL's jets (~20-50 us per vertex) are timed on every BENCH_PEERS_CGAL_STRIDE-th vertex
 # (cgal_jet --subset: one process, the runs as passes after one mesh load; 1 = all)
 BENCH_PEERS_CGAL_STRIDE ?= 20
+# MeshLab's filters run BENCH_PEERS_MESHLAB_COPIES times in one meshlabserver process per
+# timed filter (the time per filter is the difference to a run without it, over that)
+BENCH_PEERS_MESHLAB_COPIES ?= 3
 # (the CGAL driver's line apart from the run's, so that "make -n bench" runs nothing)
 bench-peers: $(BIN)/harness $(BIN)/bench
 	@if sh scripts/peers/setup.sh --check; then \
@@ -121,6 +124,7 @@ bench-peers: $(BIN)/harness $(BIN)/bench
 	$(BENCH_ENV) python3 scripts/peers/bench_peers.py run --if-installed --harness $(BIN)/harness \
 	    --bench $(BIN)/bench --cgal $(PEER_CGAL) --work $(PEER_B)/bench --surfaces '$(BENCH_PEERS_SURFACES)' \
 	    --vertices $(BENCH_PEERS_VERTICES) --runs $(BENCH_PEERS_RUNS) --cgal-stride $(BENCH_PEERS_CGAL_STRIDE) \
+	    --meshlab-copies $(BENCH_PEERS_MESHLAB_COPIES) \
 	    -o results/bench-peers.tsv \
 	    --figure results/bench-peers.png
 bench: bench-peers
