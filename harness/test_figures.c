@@ -237,12 +237,8 @@ void test_figures(void)
     /* Slots: frozen names keep their position; all registered names have one. */
     for (int k = 0; k < FIG_NFROZEN; k++)
         CHECK(fig_slot(fig_style_names[k]) == k);
-    int extra = 0;
-    for (const estimator *const *p = est_registry; *p; p++) {
-        int s = fig_slot((*p)->name);
-        CHECK(s >= 0);
-        extra += s >= FIG_NFROZEN;
-    }
+    for (const estimator *const *p = est_registry; *p; p++)
+        CHECK(fig_slot((*p)->name) >= 0);
     CHECK(fig_slot("no_such_estimator") == -1);
     CHECK(fig_slot("jet3(rings=3)") == fig_slot("jet3"));
     /* Dash by source. */
@@ -289,7 +285,7 @@ void test_figures(void)
                     int same = strcmp(si.color, sj.color) == 0 && si.dash == sj.dash;
                     if (same && strcmp(x.spec[i].label, x.spec[j].label) != 0) {
                         char m[512];
-                        snprintf(m, sizeof m, "%s: %s and %s share colour and dash", g.gl_pathv[f], x.spec[i].label,
+                        snprintf(m, sizeof m, "%.200s: %.140s and %.140s share colour and dash", g.gl_pathv[f], x.spec[i].label,
                                  x.spec[j].label);
                         hxt_fail_msg(__FILE__, __LINE__, m);
                     } else {
