@@ -14,18 +14,37 @@
  * harness/fastmath.h's hx_atan2p (range reduction to |t| <= 0.56, a 14-term
  * polynomial, one division; within 2 ulp of libm's atan2, tested in group
  * "fastmath"), written with plain IEEE operations so that it vectorises: vertices
- * run four at a time in harness/fan_quad.h's AVX lanes (two at a time in fan.h's
- * SSE2 pairs without AVX, and where a group of four holds a vertex without faces),
- * each lane with exactly the scalar operations, so the normals are bit for bit
- * fan_normal_average's with angle_term (estimators/test_lanes.c).
- * Cost (bin/bench at 1e6 vertices, one thread, CPU time, median of 15 runs, six
- * alternating runs of the old and new builds at load 2.7 .. 3.7 on this 2-core
- * machine): 124 -> 34 ns per vertex, 27 -> 7.3 times the touch floor (4.7 ns);
- * normal_area 10.0.  So about 4 ns per face beyond the cross product (square root,
- * arctangent, reciprocal), where libm's atan2 (one call per face, not
- * vectorisable) took about 19.  Three times the floor is out of reach with an
- * angle per face: the arctangent's ~100 instructions per four faces alone cost more
- * than the 4 ns per vertex that would leave.
+ * run eight at a time in harness/fan_quad.h's AVX-512 lanes where the processor has
+ * them (four in its AVX lanes, two in fan.h's SSE2 pairs otherwise, and for the
+ * vertices left over or a group holding a vertex without faces), each lane with
+ * exactly the scalar operations, so the normals are bit for bit
+ * fan_normal_average's with angle_term (estimators/test_lanes.c, every width).
+ * The eight lanes split the face term in three stages (angle_front8, angle_mid8,
+ * angle_back8) that fan_quad.h's loop runs for three faces at once (software
+ * pipelining: face j's cross product and square root, face j - 1's reduction and
+ * divisions, face j - 2's polynomial), since one face's chain is long.
+ * Cost (bin/bench --sizes 1e6 --no-samplers --only touch,normal_angle,normal_uniform
+ * --repeats 7, one thread, CPU time per vertex, the median of each run; four
+ * alternating runs of the old and new builds at load 1.4 .. 1.9 on this 2-core AMD
+ * EPYC, Zen 5 with AVX-512): the four lanes 34.0 ns per vertex (7.2 times the touch
+ * floor of 4.7 ns), the eight lanes 14.5 ns (3.06 times the floor of 4.8 ns: 2.92 ..
+ * 3.07 in the four runs, so the target of 3 is met in some runs and missed by a
+ * hair in others); at 1e7 vertices (--repeats 3) 34.3 -> 14.6 ns, 6.75 -> 2.74
+ * times the floor (5.1 and 5.3 ns).  The steps (medians at 1e6): eight lanes alone
+ * 20.1 ns (the first version took 44 ns: GCC wrote the eight ring indices to a
+ * stack array and read them back as one vector, most likely a failed
+ * store-to-load forwarding on every face; passing them as scalar arguments, as
+ * fq_load does, fixed it), the front / back split 18.0, the next edge loaded one
+ * face ahead 16.8, three stages 14.4; four stages (the
+ * polynomial alone in one) 15.4, loading two faces ahead 14.8, two groups of eight
+ * interleaved in one loop (sixteen vertices, two independent chains) 15.7 .. 16.5,
+ * and other splits of the stages 15.3 .. 15.8 were slower.
+ * Removing parts of the term (timing only, wrong results) bounds them: the
+ * polynomial costs about 1.9 ns per vertex, the two divisions 0.55, the square root
+ * 0.7.  A shorter polynomial by a third reduction interval (|u| <= 0.24 with
+ * atan(1/2) as a constant, 10 coefficients instead of 14) would save 8 operations
+ * per face but add about as many selections (numerator, denominator, K_hi, K_lo),
+ * so it was not pursued.  Earlier, libm's atan2 per face (not vectorisable): 124 ns.
  * Against the libm version the normals move by rounding only (largest component
  * difference 3.3e-16 on a Delaunay mesh, group "fastmath"); no digit of the frozen
  * normals table moves (regress group, and results/reference/normals.tsv rerun).   */
@@ -63,11 +82,51 @@ FAN_QUAD_TERM v3x4 angle_term4(v3x4 a, v3x4 b)
 #endif
 FAN_NORMAL_QUAD(angle_quad, angle_term4)
 
+#ifdef FAN_AVX512
+/* angle_term of eight faces at once, in the three stages of harness/fan_quad.h's
+ * pipelined loop: the front (cross product c, its length s, <a, b>), the middle
+ * (the arctangent's reduction and division, 1 / s), the back (the arctangent's
+ * polynomial and constants, the term). */
+typedef struct {
+    v3x8 c;
+    f8 s, d;
+} angle_s1;
+typedef struct {
+    v3x8 c;
+    f8 inv;
+    hx_at8 at;
+} angle_s2;
+FAN_OCT_TERM angle_s1 angle_front8(v3x8 a, v3x8 b)
+{
+    angle_s1 r;
+    r.c = v3x8_cross(a, b);
+    r.s = f8_sqrt(v3x8_dot(r.c, r.c));
+    r.d = v3x8_dot(a, b);
+    return r;
+}
+FAN_OCT_TERM angle_s2 angle_mid8(angle_s1 q)
+{
+    angle_s2 r;
+    r.c = q.c;
+    r.at = hx_atan2p8_front(q.s, q.d);
+    r.inv = f8_div(f8_dup(1.0), q.s);
+    return r;
+}
+FAN_OCT_TERM v3x8 angle_back8(angle_s2 q)
+{
+    return v3x8_scale(q.c, f8_mul(hx_atan2p8_back(hx_atan2p8_poly(q.at)), q.inv));
+}
+#endif
+FAN_NORMAL_OCT(angle_oct, angle_s1, angle_front8, angle_s2, angle_mid8, angle_back8)
+
 static int normal_angle_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
     (void) n;
-    FAN_NORMAL_LOOP4(m, out->n, angle_term, angle_term2, angle_quad);
+    int lanes;
+    if (fan_lanes(&lanes) != HX_OK)
+        return HX_EINVAL;
+    FAN_NORMAL_LOOP8(m, out->n, lanes, angle_term, angle_term2, angle_quad, angle_oct);
     return HX_OK;
 }
 

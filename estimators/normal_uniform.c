@@ -6,16 +6,21 @@
  * weights; linear convergence, quadratic at regular vertices).
  * Cost: per face one cross product, one square root and one division (n_j = c *
  * (1 / sqrt(<c, c>)), v3_unit), which make the divider the bound; so vertices run
- * four at a time in harness/fan_quad.h's AVX lanes when the processor has AVX (two
- * at a time in fan.h's SSE2 pairs otherwise, and where a group of four holds a
- * vertex without faces), every lane with exactly the scalar operations: the
- * normals are bit for bit fan_normal_average's (estimators/test_lanes.c), no table
- * digit moves.  bin/bench at 1e6 vertices, one thread, CPU time, median of 15 runs,
- * six alternating runs of the old and new builds at load 2.7 .. 3.7 on this 2-core
- * machine: 16.3 -> 13.7 ns per vertex, 3.5 -> 2.9 times the touch floor (4.7 ns;
- * normal_area 10.0, so the square root and division cost 3.7 ns per vertex).  A
- * reciprocal square root by Newton steps instead (no divider, not bit for bit) was
- * slower: 21 ns.                                                                    */
+ * eight at a time in harness/fan_quad.h's AVX-512 lanes where the processor has
+ * them, four in its AVX lanes otherwise (two at a time in fan.h's SSE2 pairs
+ * without AVX, and for the vertices left over or a group holding a vertex without
+ * faces), every lane with exactly the scalar operations: the normals are bit for
+ * bit fan_normal_average's (estimators/test_lanes.c, every width), no table digit
+ * moves.  bin/bench at 1e6 vertices, one thread, CPU time: 16.3 -> 13.7 ns per
+ * vertex with four lanes (median of 15 runs, six alternating runs at load 2.7 ..
+ * 3.7; 3.5 -> 2.9 times the touch floor of 4.7 ns; normal_area 10.0, so the square
+ * root and division cost 3.7 ns per vertex), 13.7 -> 9.5 with eight (bin/bench
+ * --sizes 1e6 --no-samplers --only touch,normal_angle,normal_uniform --repeats 7,
+ * four alternating runs at load 1.4 .. 1.9 on this AMD EPYC, Zen 5: 2.9 -> 2.0 times
+ * the floor of 4.7 .. 4.8 ns; at 1e7 vertices 13.9 -> 9.4 ns, 2.7 -> 1.8 times), in the
+ * same software-pipelined loop as normal_angle (front: cross product and square
+ * root, middle: the division and the term).  A reciprocal square root by Newton
+ * steps instead (no divider, not bit for bit) was slower: 21 ns (pairs).          */
 #include "estimator.h"
 
 #include "../harness/fan.h"
@@ -45,11 +50,34 @@ FAN_QUAD_TERM v3x4 uniform_term4(v3x4 a, v3x4 b)
 #endif
 FAN_NORMAL_QUAD(uniform_quad, uniform_term4)
 
+#ifdef FAN_AVX512
+/* uniform_term of eight faces at once, in the three stages of harness/fan_quad.h's
+ * pipelined loop: the front (cross product c, its length), the middle (1 / length,
+ * the term), the back (nothing left: the term passes on). */
+typedef struct {
+    v3x8 c;
+    f8 len;
+} uniform_s1;
+FAN_OCT_TERM uniform_s1 uniform_front8(v3x8 a, v3x8 b)
+{
+    uniform_s1 r;
+    r.c = v3x8_cross(a, b);
+    r.len = f8_sqrt(v3x8_dot(r.c, r.c));
+    return r;
+}
+FAN_OCT_TERM v3x8 uniform_mid8(uniform_s1 q) { return v3x8_scale(q.c, f8_div(f8_dup(1.0), q.len)); }
+FAN_OCT_TERM v3x8 uniform_back8(v3x8 t) { return t; }
+#endif
+FAN_NORMAL_OCT(uniform_oct, uniform_s1, uniform_front8, v3x8, uniform_mid8, uniform_back8)
+
 static int normal_uniform_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
     (void) n;
-    FAN_NORMAL_LOOP4(m, out->n, uniform_term, uniform_term2, uniform_quad);
+    int lanes;
+    if (fan_lanes(&lanes) != HX_OK)
+        return HX_EINVAL;
+    FAN_NORMAL_LOOP8(m, out->n, lanes, uniform_term, uniform_term2, uniform_quad, uniform_oct);
     return HX_OK;
 }
 

@@ -16,9 +16,10 @@
  *    (y = 0 with x > 0 and x < 0, x = +0 and -0, tiny, huge, 2^1021 and beyond,
  *    infinities, NaN, y = -0, both subnormal): those outside the main path must be
  *    libm's result bit for bit;
- *  - lanes: hx_atan2p2 (SSE2) and hx_atan2p4 (AVX, when the processor has it) give
- *    hx_atan2p's bits in every lane on all those inputs, edge lanes mixed with
- *    ordinary ones;
+ *  - lanes: hx_atan2p2 (SSE2), hx_atan2p4 (AVX) and hx_atan2p8 (AVX-512: its front
+ *    and back halves, as normal_angle's pipelined loop runs them), the last two when
+ *    the processor has them, give hx_atan2p's bits in every lane on all those
+ *    inputs, edge lanes mixed with ordinary ones (the output says which ran);
  *  - normal_angle on a Delaunay mesh against the same formula with libm's atan2:
  *    the normals agree to 1e-14 (the angles move by rounding only).
  * It prints the largest errors it measured.                                      */
@@ -152,6 +153,12 @@ FAN_AVX_FN void fm_lanes4(const double *y, const double *x, double *out)
     _mm256_storeu_pd(out, hx_atan2p4(_mm256_loadu_pd(y), _mm256_loadu_pd(x)));
 }
 #endif
+#ifdef FAN_AVX512
+FAN_AVX512_FN void fm_lanes8(const double *y, const double *x, double *out)
+{
+    _mm512_storeu_pd(out, hx_atan2p8(_mm512_loadu_pd(y), _mm512_loadu_pd(x)));
+}
+#endif
 
 static void test_fastmath_accuracy(void)
 {
@@ -176,7 +183,8 @@ static void test_fastmath_accuracy(void)
         x[k * 7 + 1] = fm_edges[k][1];
     }
     double max_lib = 0.0, max_exact = 0.0, max_libm_exact = 0.0;
-    long main_path = 0, special_bad = 0, lane2_bad = 0, lane4_bad = 0;
+    long main_path = 0, special_bad = 0, lane2_bad = 0, lane4_bad = 0, lane8_bad = 0;
+    const char *ran4 = "no", *ran8 = "no";
     for (size_t t = 0; t < n; t++) {
         double a = fabs(x[t]), mx = y[t] > a ? y[t] : a;
         int special = signbit(y[t]) || !(y[t] >= 0.0) || !(mx < HX_ATAN_BIG) || mx < HX_ATAN_TINY;
@@ -208,8 +216,20 @@ static void test_fastmath_accuracy(void)
         for (size_t t = 0; t + 3 < n; t += 4)
             for (int l = 0; l < 4; l++)
                 lane4_bad += !tu_same_bits(v[t + (size_t) l], g[t + (size_t) l]);
+        ran4 = "yes";
     }
 #endif
+#ifdef FAN_AVX512
+    if (fan_have_avx512()) {
+        for (size_t t = 0; t + 7 < n; t += 8)
+            fm_lanes8(y + t, x + t, v + t);
+        for (size_t t = 0; t + 7 < n; t += 8)
+            for (int l = 0; l < 8; l++)
+                lane8_bad += !tu_same_bits(v[t + (size_t) l], g[t + (size_t) l]);
+        ran8 = "yes";
+    }
+#endif
+    printf("fastmath: lanes against hx_atan2p: 2 (SSE2) yes, 4 (AVX) %s, 8 (AVX-512) %s\n", ran4, ran8);
     printf("fastmath: hx_atan2p on %ld main-path inputs: largest error %.3f ulp against libm's atan2, %.3f ulp "
            "against the exact value (libm's own: %.3f); %zu edge inputs\n",
            main_path, max_lib, max_exact, max_libm_exact, ne);
@@ -219,6 +239,7 @@ static void test_fastmath_accuracy(void)
     CHECK(special_bad == 0);
     CHECK(lane2_bad == 0);
     CHECK(lane4_bad == 0);
+    CHECK(lane8_bad == 0);
     free(y);
     gsl_rng_free(r);
 }

@@ -10,10 +10,15 @@
  *   tangent  H = sum_j w_j k_j / sum_j w_j,  w_j = tan a_{j-1} + tan a_j,
  *            tan a_j = |a_j x a_{j+1}| / <a_j, a_{j+1}>,  k_j = -2 <a_j, n> / |a_j|^2,
  *   normals  n = unit(sum over the fan's faces of term(a_j, a_{j+1})).
- * normal_uniform and normal_angle run four vertices per step where the processor has
- * AVX (harness/fan_quad.h; pairs for the vertices left over), normal_angle's angle
- * being harness/fastmath.h's hx_atan2p (its own accuracy: group "fastmath"): the
- * same comparison covers those lanes.
+ * normal_uniform and normal_angle run eight vertices per step where the processor
+ * has AVX-512, four where it has AVX (harness/fan_quad.h; groups of four, then pairs,
+ * for the vertices left over and the groups with a vertex without faces),
+ * normal_angle's angle being harness/fastmath.h's hx_atan2p (its own accuracy: group
+ * "fastmath"): the same comparison covers those lanes, run once for each width the
+ * processor has (HX_FAN_LANES = 8, 4, 2; the output says which ran), and a value of
+ * HX_FAN_LANES other than 2, 4, 8 must be refused (HX_EINVAL).  On the Delaunay mesh
+ * a tenth of the groups of eight at least must mix face counts (the masked steps
+ * of the eight lanes).
  * Meshes: a Delaunay mesh of the exp graph (valences 3 to 10 or so, so most vertex
  * pairs have different valences and the masked steps run), a perturbed grid with its
  * boundary (open fans, the scalar path for pairs with a boundary vertex), an
@@ -21,9 +26,19 @@
  * (an odd count: the lone last vertex).  The test also checks that mixed-valence
  * pairs occurred on the Delaunay mesh (a tenth of the pairs at least), so the
  * masked path was exercised, and the lane primitives on
- * random numbers (f2_keep's -0.0 leaves every sum unchanged, zeros included).    */
+ * random numbers (f2_keep's -0.0 leaves every sum unchanged, zeros included).
+ * normal_meancurv (harness/cotan_quad.h: eight vertices per step with AVX-512,
+ * four with AVX, a lane that is degenerate, flat or near the flat threshold redone
+ * by the scalar path) against ref_meancurv, its formula written out again, with
+ * cotan_lane_limit at 8, 4 and 1 (so every path this processor has runs), on the
+ * same meshes and on two variants: the Delaunay and grid meshes made planar on
+ * half their x range (the flat fallback, inside groups of curved vertices) and
+ * the Delaunay mesh with every 37th vertex moved onto a neighbour (zero-area
+ * faces: NaN); the test checks that flat and NaN vertices occur in groups of
+ * eight interior vertices, so the redo path ran.                              */
 #include "estimator.h"
 
+#include "../harness/cotan.h"
 #include "../harness/fan.h"
 #include "../harness/fastmath.h"
 #include "../harness/hxtest.h"
@@ -31,6 +46,7 @@
 #include "../harness/test_util.h"
 #include "../surfaces/surface.h"
 
+#include <float.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
 #include <stdint.h>
@@ -96,6 +112,142 @@ static vec3 ref_normal(int kind, const mesh *m, size_t i)
     return v3_scale(s, 1.0 / sqrt(v3_dot(s, s)));
 }
 
+/* normal_meancurv (harness/cotan_quad.h's lanes, 8 or 4 vertices per step): the
+ * cotangent sum S, the area normal N and L2 = sum |a_j|^2 face by face, then the
+ * flat test (|S| against 1024 eps sum_j |a_j|, decided from sqrt(L2) and
+ * sqrt(deg L2) where those bounds settle it) and the orientation.             */
+static vec3 ref_meancurv(const mesh *m, size_t i, int *flat_out)
+{
+    vec3 nan3 = v3((double) NAN, (double) NAN, (double) NAN);
+    *flat_out = 0;
+    if (m->vflag[i] != 0)
+        return nan3;
+    const int *r = m->ring + m->ring_off[i];
+    int deg = mesh_ring_len(m, i);
+    vec3 P = v3_load(m->x + 3 * i), S = v3(0.0, 0.0, 0.0), N = S;
+    double L2 = 0.0;
+    for (int j = 0; j < deg; j++) {
+        vec3 a = v3_sub(v3_load(m->x + 3 * r[j]), P);
+        vec3 b = v3_sub(v3_load(m->x + 3 * r[(j + 1) % deg]), P);
+        vec3 cr = v3_cross(a, b), c = v3_sub(b, a);
+        double tw = sqrt(v3_dot(cr, cr));
+        if (!(tw > 0.0))
+            return nan3;
+        double itw = 1.0 / tw;
+        double cot_qj = -v3_dot(a, c) * itw, cot_qj1 = v3_dot(b, c) * itw;
+        S = v3_add(S, v3_add(v3_scale(a, cot_qj1), v3_scale(b, cot_qj)));
+        N = v3_add(N, cr);
+        L2 += v3_dot(a, a);
+    }
+    double s = sqrt(v3_dot(S, S)), tol = 1024.0 * DBL_EPSILON;
+    int flat = s <= tol * sqrt(L2);
+    if (!flat && s <= tol * sqrt((double) deg * L2)) {
+        double L = 0.0;
+        for (int j = 0; j < deg; j++) {
+            vec3 a = v3_sub(v3_load(m->x + 3 * r[j]), P);
+            L += sqrt(v3_dot(a, a));
+        }
+        flat = s <= tol * L;
+    }
+    *flat_out = flat;
+    if (flat)
+        return v3_scale(N, 1.0 / sqrt(v3_dot(N, N)));
+    return v3_scale(S, (v3_dot(S, N) > 0.0 ? 1.0 : -1.0) / s);
+}
+
+/* normal_meancurv against ref_meancurv with the lanes capped at 8, 4 and 1 (the
+ * AVX-512, AVX and scalar paths, as far as the processor has them); counts the
+ * vertices that are flat and NaN in groups of eight interior vertices (the lanes'
+ * scalar redo), into *flat8 and *nan8.                                          */
+static void lanes_check_meancurv(const mesh *m, const char *what, long *flat8, long *nan8)
+{
+    static const int limits[] = {8, 4, 1};
+    *flat8 = *nan8 = 0;
+    for (size_t g = 0; g + 8 <= m->nv; g += 8) {
+        int closed = 1;
+        for (size_t l = 0; l < 8; l++)
+            closed &= m->vflag[g + l] == 0;
+        for (size_t l = 0; closed && l < 8; l++) {
+            int flat;
+            vec3 want = ref_meancurv(m, g + l, &flat);
+            *flat8 += flat;
+            *nan8 += isnan(want.x);
+        }
+    }
+    int saved = cotan_lane_limit;
+    for (int k = 0; k < 3; k++) {
+        cotan_lane_limit = limits[k];
+        double *e = tu_run("normal_meancurv", m, NULL, 12345.0);
+        long bad = 0, finite = 0;
+        for (size_t i = 0; e && i < m->nv; i++) {
+            int flat;
+            vec3 want = ref_meancurv(m, i, &flat);
+            bad += !tu_same_bits(e[3 * i], want.x) || !tu_same_bits(e[3 * i + 1], want.y) ||
+                   !tu_same_bits(e[3 * i + 2], want.z);
+            finite += isfinite(e[3 * i]);
+        }
+        if (bad)
+            printf("FAIL detail: %s: normal_meancurv (lanes <= %d) differs from the scalar formula at %ld "
+                   "of %zu vertices\n",
+                   what, limits[k], bad, m->nv);
+        CHECK(bad == 0);
+        CHECK(finite > 0);
+        free(e);
+    }
+    cotan_lane_limit = saved;
+}
+
+/* m with z = 0 at the vertices left of the middle of its x range (planar fans,
+ * the flat fallback, next to
+ * curved ones) and, when degen, every 37th vertex moved onto its first neighbour
+ * (zero-area faces: NaN).  Shares m's rings; free the result's x only.         */
+static mesh lanes_variant(const mesh *m, int degen)
+{
+    mesh v = *m;
+    v.derived = NULL;
+    v.x = malloc(3 * m->nv * sizeof *v.x);
+    HX_ASSERT(v.x != NULL);
+    memcpy(v.x, m->x, 3 * m->nv * sizeof *v.x);
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (size_t i = 0; i < m->nv; i++) {
+        lo = fmin(lo, v.x[3 * i]);
+        hi = fmax(hi, v.x[3 * i]);
+    }
+    for (size_t i = 0; i < m->nv; i++)
+        if (v.x[3 * i] < 0.5 * (lo + hi))
+            v.x[3 * i + 2] = 0.0;
+    for (size_t i = 0; degen && i < m->nv; i += 37)
+        if (mesh_ring_len(m, i) > 0)
+            memcpy(v.x + 3 * i, v.x + 3 * (size_t) m->ring[m->ring_off[i]], 3 * sizeof *v.x);
+    return v;
+}
+
+static void test_lanes_meancurv(const mesh *del, const mesh *grid, const mesh *ico)
+{
+    /* The flat and NaN counts: the lanes' redo paths ran inside interior groups. */
+    long flat8, nan8;
+    if (del) {
+        lanes_check_meancurv(del, "delaunay", &flat8, &nan8);
+        mesh odd = *del;
+        odd.nv = del->nv % 2 ? del->nv - 2 : del->nv - 1; /* not a multiple of 8 or 4 */
+        lanes_check_meancurv(&odd, "delaunay, odd count", &flat8, &nan8);
+        mesh v = lanes_variant(del, 1);
+        lanes_check_meancurv(&v, "delaunay, half flat, degenerate faces", &flat8, &nan8);
+        CHECK(flat8 > 0);
+        CHECK(nan8 > 0);
+        free(v.x);
+    }
+    if (grid) {
+        lanes_check_meancurv(grid, "perturbed grid", &flat8, &nan8);
+        mesh v = lanes_variant(grid, 0);
+        lanes_check_meancurv(&v, "perturbed grid, half flat", &flat8, &nan8);
+        CHECK(flat8 > 0);
+        free(v.x);
+    }
+    if (ico)
+        lanes_check_meancurv(ico, "icosphere", &flat8, &nan8);
+}
+
 /* ---- running the estimators ---- */
 
 /* Pairs (2p, 2p + 1) where the lanes' step counts differ: valences of two interior
@@ -106,6 +258,34 @@ static long lanes_mixed_pairs(const mesh *m)
     for (size_t i = 0; i + 1 < m->nv; i += 2)
         mixed += fan_nfaces(m, i) > 0 && fan_nfaces(m, i + 1) > 0 && fan_nfaces(m, i) != fan_nfaces(m, i + 1);
     return mixed;
+}
+
+/* Groups of eight vertices 8g .. 8g + 7, all with faces, whose face counts differ. */
+static long lanes_mixed_octs(const mesh *m)
+{
+    long mixed = 0;
+    for (size_t i = 0; i + 8 <= m->nv; i += 8) {
+        int all = 1, same = 1;
+        for (size_t l = 0; l < 8; l++) {
+            all &= fan_nfaces(m, i + l) > 0;
+            same &= fan_nfaces(m, i + l) == fan_nfaces(m, i);
+        }
+        mixed += all && !same;
+    }
+    return mixed;
+}
+
+/* The lane widths of normal_uniform and normal_angle that this processor runs
+ * (harness/fan_quad.h's fan_lanes): 8 with AVX-512, 4 with AVX, 2 always. */
+static int lanes_widths(const char *w[3])
+{
+    int n = 0;
+    if (fan_have_avx512())
+        w[n++] = "8";
+    if (fan_have_avx())
+        w[n++] = "4";
+    w[n++] = "2";
+    return n;
 }
 
 /* Every output of m against the scalar formulas; returns the vertices compared. */
@@ -133,19 +313,28 @@ static size_t lanes_check_mesh(const mesh *m, const char *what)
     CHECK(bad == 0);
     CHECK(finite > 0);
     free(H);
+    const char *widths[3];
+    int nwidths = lanes_widths(widths);
     for (int k = 0; k < 4; k++) {
-        double *e = tu_run(names[k], m, NULL, 12345.0);
-        bad = 0;
-        for (size_t i = 0; e && i < m->nv; i++) {
-            vec3 want = ref_normal(kinds[k], m, i);
-            bad += !tu_same_bits(e[3 * i], want.x) || !tu_same_bits(e[3 * i + 1], want.y) ||
-                   !tu_same_bits(e[3 * i + 2], want.z);
+        /* normal_uniform and normal_angle: once per lane width (HX_FAN_LANES). */
+        for (int wi = 0; wi < (kinds[k] == REF_UNIFORM || kinds[k] == REF_ANGLE ? nwidths : 1); wi++) {
+            if (kinds[k] == REF_UNIFORM || kinds[k] == REF_ANGLE)
+                HX_ASSERT(setenv("HX_FAN_LANES", widths[wi], 1) == 0);
+            double *e = tu_run(names[k], m, NULL, 12345.0);
+            unsetenv("HX_FAN_LANES");
+            bad = 0;
+            for (size_t i = 0; e && i < m->nv; i++) {
+                vec3 want = ref_normal(kinds[k], m, i);
+                bad += !tu_same_bits(e[3 * i], want.x) || !tu_same_bits(e[3 * i + 1], want.y) ||
+                       !tu_same_bits(e[3 * i + 2], want.z);
+            }
+            if (bad)
+                printf("FAIL detail: %s: %s (lanes <= %s) differs from the scalar formula at %ld of %zu vertices\n",
+                       what, names[k], kinds[k] == REF_UNIFORM || kinds[k] == REF_ANGLE ? widths[wi] : "2", bad,
+                       m->nv);
+            CHECK(bad == 0);
+            free(e);
         }
-        if (bad)
-            printf("FAIL detail: %s: %s differs from the scalar formula at %ld of %zu vertices\n", what, names[k],
-                   bad, m->nv);
-        CHECK(bad == 0);
-        free(e);
     }
     free(n);
     return m->nv;
@@ -174,8 +363,33 @@ static void test_lanes_meshes(void)
     mesh *del = lanes_sample("delaunay", 0.05, 0.0);
     mesh *grid = lanes_sample("grid", 0.07, 0.3);
     mesh *ico = tu_sphere(3, 1.3);
+    const char *widths[3];
+    int nwidths = lanes_widths(widths);
+    printf("lanes: normal_uniform and normal_angle checked with %s%s%s%s%s lanes (8: AVX-512, 4: AVX, 2: SSE2)\n",
+           widths[0], nwidths > 1 ? ", " : "", nwidths > 1 ? widths[1] : "", nwidths > 2 ? ", " : "",
+           nwidths > 2 ? widths[2] : "");
     if (del) {
         CHECK(lanes_mixed_pairs(del) > (long) del->nv / 10);
+        CHECK(lanes_mixed_octs(del) > (long) del->nv / 80);
+        /* A lane width other than 2, 4, 8 is refused, before anything is written. */
+        const char *badw[] = {"3", "16", "8x", ""};
+        for (int b = 0; b < 4; b++) {
+            HX_ASSERT(setenv("HX_FAN_LANES", badw[b], 1) == 0);
+            double *o = malloc(3 * del->nv * sizeof *o);
+            HX_ASSERT(o != NULL);
+            o[0] = 12345.0;
+            est_out eo;
+            memset(&eo, 0, sizeof eo);
+            eo.n = o;
+            int q = hx_set_quiet(1);
+            CHECK(est_compute_default(est_find("normal_angle"), del, NULL, &eo) == HX_EINVAL);
+            CHECK(est_compute_default(est_find("normal_uniform"), del, NULL, &eo) == HX_EINVAL);
+            hx_set_quiet(q);
+            CHECK(strstr(hx_last_error(), "HX_FAN_LANES") != NULL);
+            CHECK(o[0] == 12345.0);
+            free(o);
+        }
+        unsetenv("HX_FAN_LANES");
         lanes_check_mesh(del, "delaunay");
         /* The same mesh without its last vertex: an odd count, so the lone last
          * vertex takes the scalar path (its neighbours still exist in x).      */
@@ -195,6 +409,7 @@ static void test_lanes_meshes(void)
     }
     if (ico)
         lanes_check_mesh(ico, "icosphere");
+    test_lanes_meancurv(del, grid, ico);
     mesh_free(del);
     mesh_free(grid);
     mesh_free(ico);

@@ -44,7 +44,9 @@ COTAN_INLINE double cotan_sel(int k, double a, double b)
     return a;
 }
 
-/* mixed: form A_mixed (0: leave it 0, for the Voronoi loops, which do not read it). */
+/* mixed: form A_mixed (0: leave it 0, for the Voronoi loops, which do not read it;
+ * COTAN_NO_AREA: form neither area, leave both 0, for cotan_vertex_normal).       */
+enum { COTAN_NO_AREA = -1 };
 COTAN_INLINE int cotan_fan(const mesh *m, size_t i, cotan_sums *out, double *angles, const int mixed)
 {
     if (m->vflag[i] != 0)
@@ -75,10 +77,11 @@ COTAN_INLINE int cotan_fan(const mesh *m, size_t i, cotan_sums *out, double *ang
         N = v3_add(N, cr);
         L2 += a2;
         double vor = 0.125 * (cot_qj1 * a2 + cot_qj * b2);
-        Av += vor;
+        if (mixed != COTAN_NO_AREA)
+            Av += vor;
         /* Mixed area: obtuse at P when <a,b> < 0, at Q_j or Q_{j+1} when its cot < 0. */
         double ab = v3_dot(a, b);
-        if (mixed) /* the three candidates selected without a branch: the same value */
+        if (mixed == 1) /* the three candidates selected without a branch: the same value */
             Am += cotan_sel(ab < 0.0, 0.25 * twice_area,
                             cotan_sel((cot_qj < 0.0) | (cot_qj1 < 0.0), 0.125 * twice_area, vor));
         if (angles) {
@@ -111,6 +114,17 @@ COTAN_INLINE int cotan_fan(const mesh *m, size_t i, cotan_sums *out, double *ang
 int cotan_vertex(const mesh *m, size_t i, cotan_sums *out)
 {
     return cotan_fan(m, i, out, NULL, 1);
+}
+
+/* -DCOTAN_LANE_LIMIT=4 (or 1) builds the narrower paths by default (to time them). */
+#ifndef COTAN_LANE_LIMIT
+#define COTAN_LANE_LIMIT 8
+#endif
+int cotan_lane_limit = COTAN_LANE_LIMIT;
+
+int cotan_vertex_normal(const mesh *m, size_t i, cotan_sums *out)
+{
+    return cotan_fan(m, i, out, NULL, COTAN_NO_AREA);
 }
 
 int cotan_vertex_angles(const mesh *m, size_t i, cotan_sums *out, double *angles)

@@ -244,7 +244,7 @@ static inline vec3 v3x2_lane(v3x2 a, int l)
  * most one division per face: gathering four fans' points costs more than the
  * divider saves, normal_max 18.6 against 15.6 ns per vertex with pairs.  They pay
  * where a face costs a square root and a division (normal_uniform) or an
- * arctangent (normal_angle): harness/fan_quad.h.)                                */
+ * arctangent (normal_angle): harness/fan_quad.h, also with eight lanes.)         */
 #define FAN_NORMAL_PAIR(m, i, out, TERM, TERM2)                                                   \
     do {                                                                                          \
         const mesh *fl_m_ = (m);                                                                  \
@@ -357,8 +357,63 @@ FAN_AVX_FN f4 v3x4_dot(v3x4 a, v3x4 b)
     return f4_add(f4_add(f4_mul(a.x, b.x), f4_mul(a.y, b.y)), f4_mul(a.z, b.z));
 }
 
+/* ---- eight lanes (AVX-512 F and DQ; chosen at run time) ----------------------
+ * f8 and v3x8 are f4 and v3x4 with eight lanes, for the processors with AVX-512
+ * (F for the arithmetic and the masks, DQ for the bit operations on doubles): the
+ * same rule, one IEEE operation per lane in the scalar order, no fused multiply-add
+ * (the project never contracts), so the same bits.  Functions using them carry
+ * FAN_AVX512_FN; fan_have_avx512() says whether the processor (and the operating
+ * system, which must save the 512-bit registers: __builtin_cpu_supports checks
+ * that) has both.  Selections are masks (__mmask8) and blends, which pick whole
+ * lanes, so they keep each lane's bits.  Used by harness/fan_quad.h's eight-vertex
+ * kernels (normal_uniform, normal_angle).                                        */
+#define FAN_AVX512 1
+/* The target of every function using f8 (one string, so that they inline into each other). */
+#define FAN_AVX512_TARGET target("avx512f,avx512dq")
+#define FAN_AVX512_FN __attribute__((FAN_AVX512_TARGET)) static inline
+typedef __m512d f8;
+typedef struct { f8 x, y, z; } v3x8;
+static inline int fan_have_avx512(void)
+{
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+}
+FAN_AVX512_FN f8 f8_dup(double a) { return _mm512_set1_pd(a); }
+FAN_AVX512_FN f8 f8_add(f8 a, f8 b) { return _mm512_add_pd(a, b); }
+FAN_AVX512_FN f8 f8_sub(f8 a, f8 b) { return _mm512_sub_pd(a, b); }
+FAN_AVX512_FN f8 f8_mul(f8 a, f8 b) { return _mm512_mul_pd(a, b); }
+FAN_AVX512_FN f8 f8_div(f8 a, f8 b) { return _mm512_div_pd(a, b); }
+FAN_AVX512_FN f8 f8_sqrt(f8 a) { return _mm512_sqrt_pd(a); }
+/* The lanes l with bit l of keep clear become -0.0. */
+FAN_AVX512_FN f8 f8_keep(f8 a, __mmask8 keep) { return _mm512_mask_blend_pd(keep, _mm512_set1_pd(-0.0), a); }
+FAN_AVX512_FN v3x8 v3x8_sub(v3x8 a, v3x8 b)
+{
+    v3x8 r = {f8_sub(a.x, b.x), f8_sub(a.y, b.y), f8_sub(a.z, b.z)};
+    return r;
+}
+FAN_AVX512_FN v3x8 v3x8_add(v3x8 a, v3x8 b)
+{
+    v3x8 r = {f8_add(a.x, b.x), f8_add(a.y, b.y), f8_add(a.z, b.z)};
+    return r;
+}
+FAN_AVX512_FN v3x8 v3x8_scale(v3x8 a, f8 s)
+{
+    v3x8 r = {f8_mul(a.x, s), f8_mul(a.y, s), f8_mul(a.z, s)};
+    return r;
+}
+FAN_AVX512_FN v3x8 v3x8_cross(v3x8 a, v3x8 b)
+{
+    v3x8 r = {f8_sub(f8_mul(a.y, b.z), f8_mul(a.z, b.y)), f8_sub(f8_mul(a.z, b.x), f8_mul(a.x, b.z)),
+              f8_sub(f8_mul(a.x, b.y), f8_mul(a.y, b.x))};
+    return r;
+}
+FAN_AVX512_FN f8 v3x8_dot(v3x8 a, v3x8 b)
+{
+    return f8_add(f8_add(f8_mul(a.x, b.x), f8_mul(a.y, b.y)), f8_mul(a.z, b.z));
+}
+
 #else
 static inline int fan_have_avx(void) { return 0; }
+static inline int fan_have_avx512(void) { return 0; }
 #endif
 
 #endif

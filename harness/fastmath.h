@@ -3,7 +3,8 @@
  * hx_atan2p(y, x) is atan2(y, x) for y >= 0, the angle between two vectors from
  * y = |p x q| and x = <p, q> (estimators/normal_angle.c), written with IEEE adds,
  * multiplies, one division and bit selections only, so that harness/fan.h's two
- * lanes (hx_atan2p2, SSE2) and four lanes (hx_atan2p4, AVX) run the very same
+ * lanes (hx_atan2p2, SSE2), four lanes (hx_atan2p4, AVX) and eight lanes
+ * (hx_atan2p8, AVX-512, also in three parts for a pipelined loop) run the very same
  * operations and give the same bits as the scalar function (no fused multiply-add:
  * the project builds for the base x86-64 and never contracts).  The method:
  *
@@ -213,6 +214,76 @@ __attribute__((target("avx"), always_inline)) static inline f4 hx_atan2p4(f4 y, 
     f4 klo = _mm256_mul_pd(khi, _mm256_set1_pd(HX_PI_RATIO));
     return _mm256_add_pd(khi, _mm256_add_pd(klo, p));
 }
+#endif
+
+/* ---- eight lanes (fan.h's f8, AVX-512): the same with mask registers ----
+ * The comparisons give __mmask8 masks and the selections are blends of whole lanes;
+ * num = mn - mx or mn, den = mx + mn or mx by masked subtraction and addition (the
+ * scalar's mn - 0.0 and mx + 0.0 are mn and mx for these mn, mx >= +0, so the same
+ * bits); the sign flip is a masked xor of the sign bit, the scalar's -p.        */
+#ifdef FAN_AVX512
+#define HX_AT8_FN __attribute__((FAN_AVX512_TARGET, always_inline)) static inline
+/* hx_atan2p8 in three parts, so that a loop can run them for three faces at once
+ * (normal_angle's pipelined loop, harness/fan_quad.h): the front (the range
+ * reduction and its division: u, the reduced argument, or, when special, the angles
+ * themselves, from the scalar function lane by lane; khi the constant K_hi; flip the
+ * lanes whose polynomial changes sign), the polynomial (w = u^2, q = Q_n(w)), the
+ * back (the sum with the constants).  hx_atan2p8(y, x) = back(poly(front(y, x))).  */
+typedef struct {
+    f8 u, khi, w, q;
+    __mmask8 flip;
+    int special;
+} hx_at8;
+HX_AT8_FN hx_at8 hx_atan2p8_front(f8 y, f8 x)
+{
+    const f8 sign = _mm512_set1_pd(-0.0), zero = _mm512_setzero_pd();
+    hx_at8 r;
+    f8 a = _mm512_andnot_pd(sign, x);
+    __mmask8 sw = _mm512_cmp_pd_mask(y, a, _CMP_GT_OQ), neg = _mm512_cmp_pd_mask(x, zero, _CMP_LT_OQ);
+    f8 mn = _mm512_min_pd(y, a), mx = _mm512_max_pd(y, a);
+    __mmask8 bad = _mm512_cmp_pd_mask(y, zero, _CMP_NGE_UQ) |
+                   _mm512_cmp_pd_mask(mx, _mm512_set1_pd(HX_ATAN_BIG), _CMP_NLT_UQ) |
+                   _mm512_cmp_pd_mask(mx, _mm512_set1_pd(HX_ATAN_TINY), _CMP_LT_OQ) |
+                   _mm512_movepi64_mask(_mm512_castpd_si512(y));
+    r.special = bad != 0;
+    if (r.special) {
+        double ty[8], tx[8];
+        _mm512_storeu_pd(ty, y);
+        _mm512_storeu_pd(tx, x);
+        for (int l = 0; l < 8; l++)
+            ty[l] = hx_atan2p(ty[l], tx[l]);
+        r.u = _mm512_loadu_pd(ty);
+        r.khi = r.w = r.q = zero;
+        r.flip = 0;
+        return r;
+    }
+    __mmask8 red = _mm512_cmp_pd_mask(mn, _mm512_mul_pd(_mm512_set1_pd(HX_ATAN_SPLIT), mx), _CMP_GT_OQ);
+    f8 num = _mm512_mask_sub_pd(mn, red, mn, mx), den = _mm512_mask_add_pd(mx, red, mx, mn);
+    r.u = _mm512_div_pd(num, den);
+    r.flip = (__mmask8) (sw ^ neg);
+    f8 kred = _mm512_mask_blend_pd(neg, _mm512_set1_pd(HX_PI4_HI), _mm512_set1_pd(HX_3PI4_HI));
+    f8 kdir = _mm512_mask_blend_pd(sw, _mm512_maskz_mov_pd(neg, _mm512_set1_pd(HX_PI_HI)), _mm512_set1_pd(HX_PI2_HI));
+    r.khi = _mm512_mask_blend_pd(red, kdir, kred);
+    r.w = r.q = zero;
+    return r;
+}
+/* (On a special vector the polynomial runs on the angles, unused.) */
+HX_AT8_FN hx_at8 hx_atan2p8_poly(hx_at8 r)
+{
+    r.w = _mm512_mul_pd(r.u, r.u);
+    HX_ATAN_POLY(f8, _mm512_add_pd, _mm512_mul_pd, _mm512_set1_pd, r.w, r.q);
+    return r;
+}
+HX_AT8_FN f8 hx_atan2p8_back(hx_at8 r)
+{
+    if (r.special)
+        return r.u;
+    f8 p = _mm512_add_pd(r.u, _mm512_mul_pd(_mm512_mul_pd(r.u, r.w), r.q));
+    p = _mm512_mask_xor_pd(p, r.flip, p, _mm512_set1_pd(-0.0));
+    f8 klo = _mm512_mul_pd(r.khi, _mm512_set1_pd(HX_PI_RATIO));
+    return _mm512_add_pd(r.khi, _mm512_add_pd(klo, p));
+}
+HX_AT8_FN f8 hx_atan2p8(f8 y, f8 x) { return hx_atan2p8_back(hx_atan2p8_poly(hx_atan2p8_front(y, x))); }
 #endif
 
 #endif
