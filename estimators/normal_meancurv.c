@@ -32,7 +32,7 @@
  * on this 2-core AMD EPYC (Zen 5): 72.3 .. 72.8 -> 12.1 .. 12.3 ns per vertex,
  * 15.3 -> 2.6 times the touch floor (4.7 ns).  Of that: dropping the areas,
  * 74 -> 55 ns; the same code limited to AVX lanes 26.2 ns, to no lanes 57
- * (builds with -DCOTAN_LANE_LIMIT=4 and 1).  At 1e7 vertices (--repeats 3):
+ * (HX_FAN_LANES=4 and 2).  At 1e7 vertices (--repeats 3):
  * 74.1 -> 12.2 ns, 14.3 -> 2.4 times the floor.  Delaunay sampler at 1e6
  * (irregular valences, --repeats 5, two runs each): 97 .. 138 -> 26 .. 27 ns
  * per vertex (touch 13 .. 19 ns on that mesh).                                  */
@@ -148,13 +148,18 @@ static int normal_meancurv_compute(const mesh *m, const double *n, const double 
     (void) par;
     (void) n;
     size_t nv = m->nv, done = 0;
-    int w = 1;
+    /* The widest lanes this processor has, capped by HX_FAN_LANES (fan_quad.h's
+     * fan_lanes, as for the face-averaged normals; 2 means none here: there is
+     * no two-lane path).                                                      */
+    int lanes, w = 1;
+    if (fan_lanes(&lanes) != HX_OK)
+        return HX_EINVAL;
 #ifdef COTAN_AVX512
-    if (cotan_lane_limit >= 8 && cotan_have_avx512())
+    if (lanes >= 8 && cotan_have_avx512())
         w = 8;
 #endif
 #ifdef FAN_AVX
-    if (w == 1 && cotan_lane_limit >= 4 && fan_have_avx())
+    if (w == 1 && lanes >= 4 && fan_have_avx())
         w = 4;
 #endif
     if (w > 1) {

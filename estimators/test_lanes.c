@@ -30,7 +30,7 @@
  * normal_meancurv (harness/cotan_quad.h: eight vertices per step with AVX-512,
  * four with AVX, a lane that is degenerate, flat or near the flat threshold redone
  * by the scalar path) against ref_meancurv, its formula written out again, with
- * cotan_lane_limit at 8, 4 and 1 (so every path this processor has runs), on the
+ * HX_FAN_LANES at 8, 4 and 2 (no lanes; so every path this processor has runs), on the
  * same meshes and on two variants: the Delaunay and grid meshes made planar on
  * half their x range (the flat fallback, inside groups of curved vertices) and
  * the Delaunay mesh with every 37th vertex moved onto a neighbour (zero-area
@@ -161,7 +161,7 @@ static vec3 ref_meancurv(const mesh *m, size_t i, int *flat_out)
  * scalar redo), into *flat8 and *nan8.                                          */
 static void lanes_check_meancurv(const mesh *m, const char *what, long *flat8, long *nan8)
 {
-    static const int limits[] = {8, 4, 1};
+    static const char *const limits[] = {"8", "4", "2"};
     *flat8 = *nan8 = 0;
     for (size_t g = 0; g + 8 <= m->nv; g += 8) {
         int closed = 1;
@@ -174,10 +174,10 @@ static void lanes_check_meancurv(const mesh *m, const char *what, long *flat8, l
             *nan8 += isnan(want.x);
         }
     }
-    int saved = cotan_lane_limit;
     for (int k = 0; k < 3; k++) {
-        cotan_lane_limit = limits[k];
+        HX_ASSERT(setenv("HX_FAN_LANES", limits[k], 1) == 0);
         double *e = tu_run("normal_meancurv", m, NULL, 12345.0);
+        unsetenv("HX_FAN_LANES");
         long bad = 0, finite = 0;
         for (size_t i = 0; e && i < m->nv; i++) {
             int flat;
@@ -187,14 +187,13 @@ static void lanes_check_meancurv(const mesh *m, const char *what, long *flat8, l
             finite += isfinite(e[3 * i]);
         }
         if (bad)
-            printf("FAIL detail: %s: normal_meancurv (lanes <= %d) differs from the scalar formula at %ld "
+            printf("FAIL detail: %s: normal_meancurv (lanes <= %s) differs from the scalar formula at %ld "
                    "of %zu vertices\n",
                    what, limits[k], bad, m->nv);
         CHECK(bad == 0);
         CHECK(finite > 0);
         free(e);
     }
-    cotan_lane_limit = saved;
 }
 
 /* m with z = 0 at the vertices left of the middle of its x range (planar fans,

@@ -116,12 +116,6 @@ int cotan_vertex(const mesh *m, size_t i, cotan_sums *out)
     return cotan_fan(m, i, out, NULL, 1);
 }
 
-/* -DCOTAN_LANE_LIMIT=4 (or 1) builds the narrower paths by default (to time them). */
-#ifndef COTAN_LANE_LIMIT
-#define COTAN_LANE_LIMIT 8
-#endif
-int cotan_lane_limit = COTAN_LANE_LIMIT;
-
 int cotan_vertex_normal(const mesh *m, size_t i, cotan_sums *out)
 {
     return cotan_fan(m, i, out, NULL, COTAN_NO_AREA);

@@ -44,9 +44,6 @@ int cotan_vertex(const mesh *m, size_t i, cotan_sums *out);
  * bits), A_voronoi = A_mixed = 0 (for the mean-curvature-vector normal, which needs
  * no area; harness/cotan_quad.h has its lane form).                              */
 int cotan_vertex_normal(const mesh *m, size_t i, cotan_sums *out);
-/* The widest lanes (harness/cotan_quad.h) the loops may use: 8 (default), 4 or 1
- * (none); tests lower it to run the narrower paths where the wider ones exist.   */
-extern int cotan_lane_limit;
 /* cotan_vertex plus *angles = sum_j alpha_j, the angles at P of the closed fan,
  * alpha_j = angle(a_j, a_{j+1}) in [0, pi] (from the same walk, one atan2 in all). */
 int cotan_vertex_angles(const mesh *m, size_t i, cotan_sums *out, double *angles);

@@ -31,9 +31,10 @@
  * (cotan_have_avx512); both are compiled for those targets by attribute, the
  * rest of the build staying base x86-64.
  *
- * cotan_lane_limit caps the width the loops use (8, 4, or 1 for none); it is 8
- * unless a test lowers it to run the narrower paths on a processor that has the
- * wider ones (estimators/test_lanes.c).  Used by estimators/normal_meancurv.c.    */
+ * The caller picks the width with fan_quad.h's fan_lanes (the environment
+ * variable HX_FAN_LANES = 8, 4 or 2 caps it, so that the tests run the narrower
+ * paths on a processor that has the wider ones, estimators/test_lanes.c).  Used
+ * by estimators/normal_meancurv.c.                                               */
 #ifndef COTAN_QUAD_H
 #define COTAN_QUAD_H
 
