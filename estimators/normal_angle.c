@@ -39,6 +39,23 @@
  * polynomial alone in one) 15.4, loading two faces ahead 14.8, two groups of eight
  * interleaved in one loop (sixteen vertices, two independent chains) 15.7 .. 16.5,
  * and other splits of the stages 15.3 .. 15.8 were slower.
+ * Then the eight lanes' bookkeeping (harness/fan_quad.h; the arithmetic is
+ * unchanged, so are the bits), against the build before, alternating runs at 1e6:
+ * the face counts, their min and max and the keep masks as vector work (fo_nfaces)
+ * 14.5 -> 13.5 ns, the "all eight have faces" test inside the kernel instead of
+ * eight fan_nfaces calls in the caller 12.9, the next edge's ring positions
+ * unmasked while j + 2 is below the smallest valence 12.4 (eight runs: 12.3 ..
+ * 12.4 ns at a touch floor of 4.7, 2.63 .. 2.66 times; in the runs where the
+ * machine was slower, floor 7.0 .. 7.3, 17.9 .. 18.1 ns, 2.47 .. 2.56 times, the
+ * old build 2.76 .. 3.01 times); at 1e7 (--repeats 3) 18.5 .. 18.7 ns at a floor
+ * of 6.8 .. 7.1 (2.63 .. 2.71 times; the old build 2.92 .. 3.04 in the same runs),
+ * and before the last step 13.1 at 5.3 (2.5 times) in a quieter run.  Tried and dropped: one division
+ * per face instead of two (r = 1 / (den s), u = num (s r), 1 / s = den r: three
+ * multiplies for a division) 14.5 -> 15.2, whether the multiplies sat in the
+ * middle stage or the polynomial's, so the divider is not what limits; the
+ * points by AVX-512 gathers (the ring entries by one 32-bit gather, the
+ * coordinates by three) 26.8; the 3 x 8 results stored by three permuted 512-bit
+ * stores instead of through the stack, no change (14.5 and 12.9 either way).
  * Removing parts of the term (timing only, wrong results) bounds them: the
  * polynomial costs about 1.9 ns per vertex, the two divisions 0.55, the square root
  * 0.7.  A shorter polynomial by a third reduction interval (|u| <= 0.24 with

@@ -17,7 +17,9 @@
  * root and division cost 3.7 ns per vertex), 13.7 -> 9.5 with eight (bin/bench
  * --sizes 1e6 --no-samplers --only touch,normal_angle,normal_uniform --repeats 7,
  * four alternating runs at load 1.4 .. 1.9 on this AMD EPYC, Zen 5: 2.9 -> 2.0 times
- * the floor of 4.7 .. 4.8 ns; at 1e7 vertices 13.9 -> 9.4 ns, 2.7 -> 1.8 times), in the
+ * the floor of 4.7 .. 4.8 ns; at 1e7 vertices 13.9 -> 9.4 ns, 2.7 -> 1.8 times;
+ * with fan_quad.h's vector bookkeeping of the eight lanes 9.4 -> 7.9 ns at 1e6, 1.70
+ * .. 1.75 times the floor, 1.79 .. 1.83 at 1e7 in slower runs), in the
  * same software-pipelined loop as normal_angle (front: cross product and square
  * root, middle: the division and the term).  A reciprocal square root by Newton
  * steps instead (no divider, not bit for bit) was slower: 21 ns (pairs).          */

@@ -22,8 +22,9 @@
  * Meshes: a Delaunay mesh of the exp graph (valences 3 to 10 or so, so most vertex
  * pairs have different valences and the masked steps run), a perturbed grid with its
  * boundary (open fans, the scalar path for pairs with a boundary vertex), an
- * icosphere (valences 5 and 6, closed) and the Delaunay mesh without its last vertex
- * (an odd count: the lone last vertex).  The test also checks that mixed-valence
+ * icosphere (valences 5 and 6, closed), the Delaunay mesh without its last vertex
+ * (an odd count: the lone last vertex) and with every 29th vertex flagged
+ * non-manifold (groups holding a vertex without faces).  The test also checks that mixed-valence
  * pairs occurred on the Delaunay mesh (a tenth of the pairs at least), so the
  * masked path was exercised, and the lane primitives on
  * random numbers (f2_keep's -0.0 leaves every sum unchanged, zeros included).
@@ -398,6 +399,18 @@ static void test_lanes_meshes(void)
             odd.nv--;
         CHECK(odd.nv % 2 == 1);
         lanes_check_mesh(&odd, "delaunay, odd count");
+        /* The same mesh with every 29th vertex flagged non-manifold (no faces, so
+         * NaN): the eight lanes refuse a group holding one (fmin = 0 there) and
+         * its groups of four and pairs do it; every other vertex keeps its bits. */
+        mesh nm = *del;
+        unsigned char *fl = malloc(del->nv);
+        HX_ASSERT(fl != NULL);
+        memcpy(fl, del->vflag, del->nv);
+        for (size_t i = 3; i < del->nv; i += 29)
+            fl[i] |= MESH_NONMANIFOLD;
+        nm.vflag = fl;
+        lanes_check_mesh(&nm, "delaunay, non-manifold vertices");
+        free(fl);
     }
     if (grid) {
         long boundary = 0;

@@ -364,7 +364,8 @@ FAN_AVX_FN f4 v3x4_dot(v3x4 a, v3x4 b)
  * (the project never contracts), so the same bits.  Functions using them carry
  * FAN_AVX512_FN; fan_have_avx512() says whether the processor (and the operating
  * system, which must save the 512-bit registers: __builtin_cpu_supports checks
- * that) has both.  Selections are masks (__mmask8) and blends, which pick whole
+ * that) has both, and AVX2, whose integer loads fan_quad.h's face counts use (every
+ * processor with AVX-512 F has it; the check says so explicitly).  Selections are masks (__mmask8) and blends, which pick whole
  * lanes, so they keep each lane's bits.  Used by harness/fan_quad.h's eight-vertex
  * kernels (normal_uniform, normal_angle).                                        */
 #define FAN_AVX512 1
@@ -375,7 +376,7 @@ typedef __m512d f8;
 typedef struct { f8 x, y, z; } v3x8;
 static inline int fan_have_avx512(void)
 {
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx2");
 }
 FAN_AVX512_FN f8 f8_dup(double a) { return _mm512_set1_pd(a); }
 FAN_AVX512_FN f8 f8_add(f8 a, f8 b) { return _mm512_add_pd(a, b); }

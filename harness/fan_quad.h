@@ -8,8 +8,9 @@
  * (fan_have_avx512), 4 when it has AVX (fan_have_avx), 2 otherwise; the environment
  * variable HX_FAN_LANES = 2, 4 or 8 lowers it (the tests run every width on one
  * machine; another value is refused with HX_EINVAL).  With 8 the vertices run in
- * groups i = 8g .. 8g + 7: a group whose eight vertices all have faces goes to
- * OCT(m, i, out) (FAN_NORMAL_OCT), any other as two groups of four; with 4 (and
+ * groups i = 8g .. 8g + 7: OCT(m, i, out) (FAN_NORMAL_OCT) computes a group whose
+ * eight vertices all have faces and returns 1, else returns 0 having written
+ * nothing, and the group runs as two groups of four; with 4 (and
  * for the vertices after the last group of eight) in groups of four: all with faces
  * to QUAD(m, i, out) (FAN_NORMAL_QUAD), else two FAN_NORMAL_PAIRs; the rest run
  * FAN_NORMAL_LOOP's pairs and the lone last vertex.
@@ -22,7 +23,17 @@
  * FAN_QUAD_TERM (AVX, always inlined).
  * FAN_NORMAL_OCT(OCT, S1, FRONT8, S2, MID8, BACK8) defines the eight-lane kernel, the
  * same rules with f8 / v3x8 and __mmask8, the term in three stages that the loop
- * software-pipelines (see the macro); the stages carry FAN_OCT_TERM.
+ * software-pipelines (see the macro); the stages carry FAN_OCT_TERM.  Its
+ * bookkeeping is vector work too: the eight face counts (fan_nfaces) from two
+ * 256-bit loads of ring_off and one of vflag (fo_nfaces), their min and max by
+ * three shuffle steps, the lanes to keep past fmin by one compare; the group test
+ * "all eight have faces" is fmin > 0 there, not eight more fan_nfaces calls in
+ * the caller; and the next edge's ring positions need the wrap to 0 (a closed
+ * fan's last face) only once j + 2 reaches the smallest valence, so the steps
+ * before it load r[l][j + 2] unmasked.  This saved about 2 ns per vertex of
+ * normal_angle and 1.5 of normal_uniform (the figures are in normal_angle.c: the
+ * scalar bookkeeping, with its branches on vflag, cost more than the two
+ * divisions of normal_angle's term).
  * Why four lanes for these two: the pairs pay one packed square root or division
  * per two faces (about 2.3 and 1.2 ns each on this machine, fan.h), and
  * normal_uniform needs a square root and a division per face, normal_angle a square
@@ -36,7 +47,8 @@
  * arithmetic per vertex again;
  * with the pipelined loop, bin/bench at 1e6 vertices, one thread (four alternating
  * runs at load 1.4 .. 1.9): normal_angle 34.0 -> 14.5 ns per vertex, normal_uniform
- * 13.7 -> 9.5 (touch floor 4.7 .. 4.8; the steps are in normal_angle.c).  Used by
+ * 13.7 -> 9.5 (touch floor 4.7 .. 4.8; the steps are in normal_angle.c), and with
+ * the vector bookkeeping 12.4 and 7.9.  Used by
  * estimators/normal_uniform.c and normal_angle.c; estimators/test_lanes.c checks the
  * bits at every width.                                                            */
 #ifndef FAN_QUAD_H
@@ -187,9 +199,32 @@ FAN_AVX512_FN v3x8 fo_load(const double *x, int i0, int i1, int i2, int i3, int 
     fo_load(x, (r)[0][J(0)], (r)[1][J(1)], (r)[2][J(2)], (r)[3][J(3)], (r)[4][J(4)], (r)[5][J(5)],  \
             (r)[6][J(6)], (r)[7][J(7)])
 
+/* fan_nfaces of vertices i .. i + 7 (i + 7 < nv) in 32-bit lanes, and their min and
+ * max: deg = ring_off[i + l + 1] - ring_off[i + l]; deg when vflag == 0, deg - 1
+ * when vflag == MESH_BOUNDARY and deg >= 2, else 0 (fan_nfaces lane by lane).    */
+FAN_AVX512_FN __m256i fo_nfaces(const mesh *m, size_t i, int *fmin, int *fmax)
+{
+    __m256i off = _mm256_loadu_si256((const __m256i *) (m->ring_off + i));
+    __m256i d = _mm256_sub_epi32(_mm256_loadu_si256((const __m256i *) (m->ring_off + i + 1)), off);
+    __m256i fl = _mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *) (m->vflag + i)));
+    __m256i one = _mm256_set1_epi32(1);
+    __m256i in = _mm256_cmpeq_epi32(fl, _mm256_setzero_si256());
+    __m256i bd = _mm256_and_si256(_mm256_cmpeq_epi32(fl, _mm256_set1_epi32(MESH_BOUNDARY)), _mm256_cmpgt_epi32(d, one));
+    __m256i f = _mm256_or_si256(_mm256_and_si256(in, d), _mm256_and_si256(bd, _mm256_sub_epi32(d, one)));
+    __m256i lo = _mm256_min_epi32(f, _mm256_permute2x128_si256(f, f, 1));
+    __m256i hi = _mm256_max_epi32(f, _mm256_permute2x128_si256(f, f, 1));
+    lo = _mm256_min_epi32(lo, _mm256_shuffle_epi32(lo, 0x4e));
+    hi = _mm256_max_epi32(hi, _mm256_shuffle_epi32(hi, 0x4e));
+    lo = _mm256_min_epi32(lo, _mm256_shuffle_epi32(lo, 0xb1));
+    hi = _mm256_max_epi32(hi, _mm256_shuffle_epi32(hi, 0xb1));
+    *fmin = _mm256_cvtsi256_si32(lo);
+    *fmax = _mm256_cvtsi256_si32(hi);
+    return f;
+}
 #define FO_J0_(l) 0
 #define FO_JS_(l) (j + 1) & -(j + 1 < d[l])
 #define FO_JS2_(l) (j + 2) & -(j + 2 < d[l])
+#define FO_J2_(l) (j + 2)
 /* Step j's front (face j, while j < fmax) into n1, with the edge loads. */
 #define FO_FRONT_STEP_(FRONT8)                                                                    \
     do {                                                                                          \
@@ -197,13 +232,17 @@ FAN_AVX512_FN v3x8 fo_load(const double *x, int i0, int i1, int i2, int i3, int 
         if (j < fmax) {                                                                           \
             b = bn;                                                                               \
             /* r[l][j + 2 < d[l] ? j + 2 : 0], without branches */                                \
-            bn = v3x8_sub(FO_LOAD_RING(x, r, FO_JS2_), P);                                        \
+            if (j + 2 < dmin) /* no lane wraps yet */                                             \
+                bn = v3x8_sub(FO_LOAD_RING(x, r, FO_J2_), P);                                     \
+            else                                                                                  \
+                bn = v3x8_sub(FO_LOAD_RING(x, r, FO_JS2_), P);                                    \
             n1 = FRONT8(a, b);                                                                    \
             a = b;                                                                                \
         }                                                                                         \
     } while (0)
 /* FAN_NORMAL_OCT(OCT, S1, FRONT8, S2, MID8, BACK8): FAN_NORMAL_QUAD with eight lanes,
- * lane l = vertex i + l, __mmask8 for the lanes past their face counts, and the
+ * lane l = vertex i + l (returning 1; 0 without writing when a lane has no faces),
+ * __mmask8 for the lanes past their face counts, and the
  * term in three stages: S1 FRONT8(a, b), S2 MID8(S1), v3x8 BACK8(S2), so that
  * BACK8(MID8(FRONT8(a, b))) is TERM on eight faces (the same IEEE operations lane by
  * lane).  Software pipelining: step j runs face j's front, face j - 1's middle and
@@ -213,16 +252,18 @@ FAN_AVX512_FN v3x8 fo_load(const double *x, int i0, int i1, int i2, int i3, int 
  * whose inputs are ready instead of operations waiting for their own face's
  * chain.  The sum is still over j = 0, 1, ... in order.                          */
 #define FAN_NORMAL_OCT(OCT, S1, FRONT8, S2, MID8, BACK8)                                          \
-    FAN_AVX512_FN void OCT(const mesh *m, size_t i, double *out)                                  \
+    FAN_AVX512_FN int OCT(const mesh *m, size_t i, double *out)                                   \
     {                                                                                             \
+        int fmin, fmax;                                                                           \
+        __m256i fv8 = fo_nfaces(m, i, &fmin, &fmax);                                              \
+        if (fmin <= 0)                                                                            \
+            return 0; /* a vertex without faces: the caller's groups of four */                   \
         const int *r[8];                                                                          \
-        int d[8], f[8], fmin = 1 << 30, fmax = 0;                                                 \
+        int d[8], dmin = 1 << 30;                                                                 \
         for (int l = 0; l < 8; l++) {                                                             \
             r[l] = m->ring + m->ring_off[i + (size_t) l];                                         \
             d[l] = mesh_ring_len(m, i + (size_t) l);                                              \
-            f[l] = fan_nfaces(m, i + (size_t) l);                                                 \
-            fmin = f[l] < fmin ? f[l] : fmin;                                                     \
-            fmax = f[l] > fmax ? f[l] : fmax;                                                     \
+            dmin = d[l] < dmin ? d[l] : dmin;                                                     \
         }                                                                                         \
         const double *x = m->x;                                                                   \
         int v = (int) i, j = 0;                                                                   \
@@ -246,9 +287,9 @@ FAN_AVX512_FN v3x8 fo_load(const double *x, int i0, int i1, int i2, int i3, int 
             n2 = j - 1 < fmax ? MID8(s1) : s2;                                                    \
             v3x8 t = BACK8(s2);                                                                   \
             if (j - 2 >= fmin) {                                                                  \
-                unsigned keep = 0;                                                                \
-                for (int l = 0; l < 8; l++)                                                       \
-                    keep |= (unsigned) (j - 2 < f[l]) << l;                                       \
+                /* the lanes with j - 2 < f[l] */                                                 \
+                unsigned keep = (unsigned) _mm256_movemask_ps(                                    \
+                    _mm256_castsi256_ps(_mm256_cmpgt_epi32(fv8, _mm256_set1_epi32(j - 2))));      \
                 t.x = f8_keep(t.x, (__mmask8) keep);                                              \
                 t.y = f8_keep(t.y, (__mmask8) keep);                                              \
                 t.z = f8_keep(t.z, (__mmask8) keep);                                              \
@@ -269,6 +310,7 @@ FAN_AVX512_FN v3x8 fo_load(const double *x, int i0, int i1, int i2, int i3, int 
             out[3 * (i + (size_t) l) + 1] = ty[l];                                                \
             out[3 * (i + (size_t) l) + 2] = tz[l];                                                \
         }                                                                                         \
+        return 1;                                                                                 \
     }
 #else
 #define FAN_NORMAL_OCT(OCT, S1, FRONT8, S2, MID8, BACK8)
@@ -288,21 +330,17 @@ FAN_AVX512_FN v3x8 fo_load(const double *x, int i0, int i1, int i2, int i3, int 
     } while (0)
 
 #ifdef FAN_AVX512
-/* Groups of eight (OCT when all eight have faces, else two groups of four), from
- * vertex 0 while fewer than eight are left; *done = the vertices done.          */
+/* Groups of eight (OCT, which does them when all eight have faces, else two groups
+ * of four), from vertex 0 while fewer than eight are left; *done = the vertices
+ * done.                                                                          */
 #define FAN_NORMAL_RUN8(m, out, TERM, TERM2, QUAD, OCT, done)                                     \
     do {                                                                                          \
         long g8_ng_ = (long) ((m)->nv / 8);                                                       \
         _Pragma("omp parallel for schedule(static)")                                              \
         for (long g8_g_ = 0; g8_g_ < g8_ng_; g8_g_++) {                                           \
             size_t g8_i_ = 8 * (size_t) g8_g_;                                                    \
-            int g8_all_ = 1;                                                                      \
-            for (int g8_l_ = 0; g8_l_ < 8; g8_l_++)                                               \
-                g8_all_ &= fan_nfaces(m, g8_i_ + (size_t) g8_l_) > 0;                             \
-            if (g8_all_) {                                                                        \
-                OCT(m, g8_i_, out);                                                               \
+            if (OCT(m, g8_i_, out))                                                               \
                 continue;                                                                         \
-            }                                                                                     \
             FAN_NORMAL_GROUP4(m, g8_i_, out, TERM, TERM2, QUAD);                                  \
             FAN_NORMAL_GROUP4(m, g8_i_ + 4, out, TERM, TERM2, QUAD);                              \
         }                                                                                         \
