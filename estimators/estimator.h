@@ -97,11 +97,16 @@ int est_run(const estimator *e, const double *par, const mesh *m, const double *
  * e's kind allocated, o->n too when it wants e's normal), with par (NULL: the
  * defaults), n passed only if e declares needs_normal, the GSL errors raised
  * meanwhile reported on one stderr line, and, when t is not NULL, the time of
- * compute alone: t->wall seconds of wall clock and t->cpu seconds of the
- * process's CPU time (all threads; with one thread, the robust measure on a
- * loaded machine).  est_run and the bench (scripts/bench_main.c) time through it. */
+ * compute alone: t->wall seconds of wall clock, t->cpu seconds of the process's
+ * CPU time (all threads) and t->self of the calling thread's.  With one OpenMP
+ * thread compute runs on the calling thread alone, and t->self is the robust
+ * measure on a loaded machine: t->cpu also counts the idle workers of an earlier
+ * parallel region while they spin (libgomp spins some milliseconds before it
+ * sleeps), which made the bench's first one-thread runs after an all-threads row
+ * 40 ns per vertex slower at 1e5 vertices.  est_run and the bench
+ * (scripts/bench_main.c) time through it.                                       */
 typedef struct {
-    double wall, cpu;
+    double wall, cpu, self;
 } est_timing;
 int est_run_into(const estimator *e, const double *par, const mesh *m, const double *n, est_out *o,
                  est_timing *t);

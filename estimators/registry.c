@@ -88,6 +88,15 @@ static double cpu_now(void)
     return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
 }
 
+/* CPU seconds of the calling thread (the process's where that clock is missing). */
+static double self_now(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0)
+        return cpu_now();
+    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
+}
+
 int est_run_into(const estimator *e, const double *par, const mesh *m, const double *n, est_out *o,
                  est_timing *t)
 {
@@ -97,9 +106,10 @@ int est_run_into(const estimator *e, const double *par, const mesh *m, const dou
         par = def;
     }
     long g0 = hx_gsl_errors();
-    double w0 = hx_now(), c0 = t ? cpu_now() : 0.0;
+    double w0 = hx_now(), c0 = t ? cpu_now() : 0.0, s0 = t ? self_now() : 0.0;
     int rc = e->compute(m, e->needs_normal ? n : NULL, par, o);
     if (t) {
+        t->self = self_now() - s0;
         t->cpu = cpu_now() - c0;
         t->wall = hx_now() - w0;
     }

@@ -2,16 +2,17 @@
 #
 #   make bench            speed and memory of every estimator on 1e4 .. 1e7 vertices
 #                         (median, min, max and quartiles of the runs: >= 5 for every
-#                         row a target judges, at 1e7 too; 3 for the other rows from
-#                         1e6 on, 1 for the estimators' all-threads rows at 1e7; the
-#                         touch floor; every sampler's sample+build at 1e5 and 1e6):
+#                         row a target of the performance issue judges, at 1e7 too, and
+#                         for issue 7's below 1e7 (3 at 1e7); 3 for the other rows from
+#                         1e6 on, as many as fit the 6 s budget (at least one) for the
+#                         estimators no target judges and for the samplers, 1 for the
+#                         estimators' all-threads rows at 1e7; the touch floor; every
+#                         sampler's sample+build at 1e5 and 1e6):
 #                         results/bench.tsv, results/bench.png/.pdf, results/bench-table1.tsv
 #                         (Table 1's timing column); exponents and targets (at 1e6 and
-#                         1e7) on stdout; 479-580 s near idle (load 1-1.2) and 721 s at
-#                         a load of 5-7 from other jobs, in a whole make bench (the old
-#                         plan, 5 runs for the other rows up to 1e6 and 3 all-threads
-#                         runs at 1e7: 1513 s at a load of 4-6); 284 s of it are the
-#                         five runs at 1e7 of the one-thread rows a target judges
+#                         1e7) on stdout; 400 s near idle (load about 1) in a whole make
+#                         bench on a fresh clone (the previous plan: 479-580 s near idle,
+#                         721 s at a load of 5-7; the one before it 1513 s at 4-6)
 #   (then, when the peers are installed, make bench-peers: scripts/peers/peers.mk)
 #   make bench-peers      the peers (CGAL jets, VTK vtkCurvatures, MeshLab's curvature
 #                         filters) timed beside our estimators of the comparable pairs
@@ -25,16 +26,19 @@
 #                         Monge_via_jet_fitting calls on every 20th vertex
 #                         (BENCH_PEERS_CGAL_STRIDE; 5 passes in one process); VTK
 #                         vtkCurvatures.Update() (5 runs in one process); MeshLab, which
-#                         has no timer, (wall(5 filters) - median wall(no filter)) / 5.  The
+#                         has no timer, (wall(C filters) - median wall(no filter)) / C,
+#                         C = 3 (BENCH_PEERS_MESHLAB_COPIES).  The
 #                         peers' timers are wall clocks, so ours is wall too here (CPU in
 #                         results/bench.tsv); under load both are upper bounds, and the
 #                         ratios hold only when the load was steady (the table header
 #                         has the load average before and after).  Without the peers it
 #                         prints one line saying they were skipped (docs/peers.md).
-#                         It took 223 s at 1e6 vertices near idle and 301 s at a load of
-#                         2-4 (the old scheme, 5 CGAL processes and 10 MeshLab runs per
-#                         surface: 1164 s at 3.7-4.0); the whole make bench 738-805 s
-#                         (13 minutes) near idle, 1025 s loaded; the timing of CGAL on a
+#                         It took 182 s at 1e6 vertices near idle (210-223 s with C = 5;
+#                         301 s at a load of 2-4; the old scheme, 5 CGAL processes and
+#                         10 MeshLab runs per surface: 1164 s at 3.7-4.0); the whole make
+#                         bench 637 s (10.6 minutes) near idle on a fresh clone, build
+#                         included (738-805 s with the previous plan, 1025 s loaded);
+#                         the timing of CGAL on a
 #                         subset is measured against the full run in docs/peers.md;
 #                         BENCH_PEERS_SURFACES=expgraph halves the peer part
 #   make reproduce-fine   Figure 4 top extended to h = 0.002, 0.001 (3 and 12 million

@@ -24,8 +24,11 @@
  *                  for the mixed areas, ring faces, ... it asks for, as an estimator
  *                  of a study does; before, only the first run did, and the median
  *                  left them out): one-thread rows are
- *                  the process's CPU time of compute (robust on a loaded machine),
- *                  all-threads rows its wall time.
+ *                  the calling thread's CPU time of compute (robust on a loaded
+ *                  machine; est_timing's self: the process's CPU time also counted
+ *                  the spinning idle workers of the all-threads row before, +40 ns
+ *                  per vertex on the first runs at 1e5), all-threads rows its wall
+ *                  time.
  * Time per vertex t = seconds / N; a row gives the median, min, max and the
  * quartiles q1, q3 over the R runs (the spread says how noisy the machine was).
  * R = 11 at N <= 2e4 (--repeats-small: short runs, where a thread that the
@@ -57,8 +60,10 @@
  * 10 s; no target judges them); a sampler that
  * does not support the surface is left out with a note on stdout (and a row with
  * status "unsupported").  --no-samplers skips this step.
- * With these defaults bin/bench's table took 479 s on this 2-core machine (load ~1;
- * the whole make bench with the peers, on a fresh clone with the build, 738 s).
+ * With these defaults bin/bench's table took 400 s on this 2-core machine (load ~1;
+ * the whole make bench with the peers, on a fresh clone with the build, 637 s; the
+ * previous plan, five runs for issue 7's rows at 1e7 and three for the slow
+ * estimators no target judges, 479 and 738 s).
  *
  * Memory, bytes per vertex:
  *   bytes_per_vertex (model) = the arrays a study of that estimator's quantities
@@ -103,8 +108,8 @@
  * writes the exact normal there; an estimator that needs a normal on a file
  * without them is refused with one line naming the file), one thread, --repeats R
  * runs (default 5; never fewer: no budget cut), outputs allocated and NaN-filled
- * once.  --clock cpu (default, as the one-thread rows above) takes the process's
- * CPU time of compute, --clock wall its wall time (the peers' own timers are wall
+ * once.  --clock cpu (default, as the one-thread rows above) takes the calling
+ * thread's CPU time of compute, --clock wall its wall time (the peers' own timers are wall
  * clocks, so the peer/ours ratios use wall for both).  The table has the columns
  * below (h nan, kind = the estimator's kind, threads 1) and, last, the median CPU
  * time of the same runs, cpu_ns_per_vertex_median, after a "# provenance: "
@@ -488,7 +493,7 @@ static int time_estimator(const bench_est *be, mesh *m, const double *n, est_out
     for (int r = 0; r < runs; r++) {
         est_timing tm;
         int rc = bench_run_once(be->e, be->par, m, n, o, &tm);
-        t[r] = threads == 1 ? tm.cpu : tm.wall;
+        t[r] = threads == 1 ? tm.self : tm.wall;
         if (rc) {
             snprintf(row->status, sizeof row->status, "failed");
             return rc;
@@ -875,7 +880,7 @@ static int bench_table1(const char *exp_path, const char *out_path, int R)
         for (int r = 0; r < R && !rc; r++) {
             est_timing tm;
             rc = bench_run_once(sp->e, sp->par, m, n, &o, &tm);
-            t[r] = tm.cpu;  /* one thread: its CPU time */
+            t[r] = tm.self;  /* one thread: its CPU time */
         }
         est_out_free(&o);
         est_out_free(&nout);
@@ -1174,8 +1179,8 @@ static int bench_file(const char *path, const char *list, int R, int wall, const
         for (int r = 0; r < R && !rc; r++) {
             est_timing tm;
             rc = bench_run_once(sp->e, sp->par, m, n, &o, &tm);
-            t[r] = (wall ? tm.wall : tm.cpu) * 1e9 / (double) nv;
-            tc[r] = tm.cpu * 1e9 / (double) nv;
+            t[r] = (wall ? tm.wall : tm.self) * 1e9 / (double) nv;
+            tc[r] = tm.self * 1e9 / (double) nv;
         }
         if (!rc)
             spread(tc, R, &cpu_med[nrows - 1], &lo, &hi);
