@@ -316,9 +316,9 @@ static size_t lanes_check_mesh(const mesh *m, const char *what)
     const char *widths[3];
     int nwidths = lanes_widths(widths);
     for (int k = 0; k < 4; k++) {
-        /* normal_uniform and normal_angle: once per lane width (HX_FAN_LANES). */
-        for (int wi = 0; wi < (kinds[k] == REF_UNIFORM || kinds[k] == REF_ANGLE ? nwidths : 1); wi++) {
-            if (kinds[k] == REF_UNIFORM || kinds[k] == REF_ANGLE)
+        /* normal_max, normal_uniform and normal_angle: once per lane width (HX_FAN_LANES). */
+        for (int wi = 0; wi < (kinds[k] != REF_AREA ? nwidths : 1); wi++) {
+            if (kinds[k] != REF_AREA)
                 HX_ASSERT(setenv("HX_FAN_LANES", widths[wi], 1) == 0);
             double *e = tu_run(names[k], m, NULL, 12345.0);
             unsetenv("HX_FAN_LANES");
@@ -330,7 +330,7 @@ static size_t lanes_check_mesh(const mesh *m, const char *what)
             }
             if (bad)
                 printf("FAIL detail: %s: %s (lanes <= %s) differs from the scalar formula at %ld of %zu vertices\n",
-                       what, names[k], kinds[k] == REF_UNIFORM || kinds[k] == REF_ANGLE ? widths[wi] : "2", bad,
+                       what, names[k], kinds[k] != REF_AREA ? widths[wi] : "2", bad,
                        m->nv);
             CHECK(bad == 0);
             free(e);
@@ -365,7 +365,7 @@ static void test_lanes_meshes(void)
     mesh *ico = tu_sphere(3, 1.3);
     const char *widths[3];
     int nwidths = lanes_widths(widths);
-    printf("lanes: normal_uniform and normal_angle checked with %s%s%s%s%s lanes (8: AVX-512, 4: AVX, 2: SSE2)\n",
+    printf("lanes: normal_max, normal_uniform and normal_angle checked with %s%s%s%s%s lanes (8: AVX-512, 4: AVX, 2: SSE2)\n",
            widths[0], nwidths > 1 ? ", " : "", nwidths > 1 ? widths[1] : "", nwidths > 2 ? ", " : "",
            nwidths > 2 ? widths[2] : "");
     if (del) {
