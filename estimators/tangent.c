@@ -15,12 +15,19 @@
  * operations: H is bit for bit tangent_vertex's on every path
  * (estimators/test_lanes.c), so no table digit moves.  bin/bench at 1e6 vertices,
  * one thread, on this 2-core machine under load 8: 36.9 -> 15.5 ns per vertex
- * (pairs only: 19.3), touch floor 5.6.                                         */
+ * (pairs only: 19.3), touch floor 5.6.  With AVX-512, eight at a time
+ * (tangent_vertex8; HX_FAN_LANES caps the width, fan_quad.h): 13.7 .. 14.0 ->
+ * 12.7 .. 12.8 ns per vertex, 3.0 -> 2.7 times the touch floor (4.6 ns; bin/bench
+ * --sizes 1e6 --only touch,tangent --threads 1, two alternating runs of each
+ * build at load 1.2 .. 1.8).                                                     */
 #include "estimator.h"
 
 #include "../harness/fan.h"
+#include "../harness/fan_quad.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 /* H at interior vertex i (vflag 0, valence >= 3), one edge at a time. */
 static double tangent_vertex(const mesh *m, size_t i, const double *n)
@@ -153,25 +160,113 @@ FAN_AVX_FN void tangent_vertex4(const mesh *m, size_t i, const double *n, double
 }
 #endif
 
+#ifdef FAN_AVX
+/* Vertices i .. i + 3: the four lanes when all are interior, else two pairs. */
+FAN_AVX_FN void tangent_four(const mesh *m, size_t i, const double *n, double *H)
+{
+    if ((m->vflag[i] | m->vflag[i + 1] | m->vflag[i + 2] | m->vflag[i + 3]) == 0) {
+        tangent_vertex4(m, i, n, H);
+        return;
+    }
+    tangent_two(m, i, n, H);
+    tangent_two(m, i + 2, n, H);
+}
+#endif
+
+#ifdef FAN_AVX512
+/* Eight interior vertices i .. i + 7 at once in fan.h's eight lanes (AVX-512,
+ * chosen at run time): tangent_vertex4 with eight lanes (fan_quad.h's fo_load for
+ * the points, masks for the lanes past their valence), the same operations per
+ * lane in the same order, so the same bits.                                      */
+FAN_AVX512_FN void tangent_vertex8(const mesh *m, size_t i, const double *n, double *H)
+{
+    const int *r[8];
+    int d[8], dmin = 1 << 30, dmax = 0;
+    for (int l = 0; l < 8; l++) {
+        r[l] = m->ring + m->ring_off[i + (size_t) l];
+        d[l] = mesh_ring_len(m, i + (size_t) l);
+        dmin = d[l] < dmin ? d[l] : dmin;
+        dmax = d[l] > dmax ? d[l] : dmax;
+    }
+    const double *x = m->x;
+    int v = (int) i;
+    v3x8 P = fo_load(x, v, v + 1, v + 2, v + 3, v + 4, v + 5, v + 6, v + 7);
+    v3x8 N = fo_load(n, v, v + 1, v + 2, v + 3, v + 4, v + 5, v + 6, v + 7);
+    f8 m2 = f8_dup(-2.0);
+#define TANGENT_FIRST(l) 0
+#define TANGENT_LAST(l) d[l] - 1
+    v3x8 a = v3x8_sub(FO_LOAD_RING(x, r, TANGENT_FIRST), P);
+    v3x8 prev = v3x8_sub(FO_LOAD_RING(x, r, TANGENT_LAST), P);
+    v3x8 c = v3x8_cross(prev, a);
+    f8 tan_first = f8_div(f8_sqrt(v3x8_dot(c, c)), v3x8_dot(prev, a)), tan_prev = tan_first;
+    f8 num = f8_dup(0.0), den = f8_dup(0.0);
+    for (int j = 0; j < dmax; j++) {
+        int s[8];
+        __mmask8 keep = 0;
+        for (int l = 0; l < 8; l++) {
+            s[l] = j + 1 < d[l] ? j + 1 : 0;
+            keep = (__mmask8) (keep | (j < d[l]) << l);
+        }
+#define TANGENT_NEXT(l) s[l]
+        v3x8 b = v3x8_sub(FO_LOAD_RING(x, r, TANGENT_NEXT), P);
+        f8 tan_j = tan_first;
+        if (j + 1 < dmax) {
+            c = v3x8_cross(a, b);
+            tan_j = f8_div(f8_sqrt(v3x8_dot(c, c)), v3x8_dot(a, b));
+        }
+        f8 k = f8_div(f8_mul(m2, v3x8_dot(a, N)), v3x8_dot(a, a));
+        f8 w = f8_add(tan_prev, tan_j), wk = f8_mul(w, k);
+        if (j >= dmin) {
+            wk = f8_keep(wk, keep);
+            w = f8_keep(w, keep);
+        }
+        num = f8_add(num, wk);
+        den = f8_add(den, w);
+        tan_prev = tan_j;
+        a = b;
+    }
+#undef TANGENT_FIRST
+#undef TANGENT_LAST
+#undef TANGENT_NEXT
+    _mm512_storeu_pd(H + i, f8_div(num, den));
+}
+#endif
+
 static int tangent_compute(const mesh *m, const double *n, const double *par, est_out *out)
 {
     (void) par;
     size_t nv = m->nv, done = 0;
-#ifdef FAN_AVX
-    if (fan_have_avx()) {
-        /* Groups of four interior vertices (else two pairs); the rest below. */
-        long nq = (long) (nv / 4);
+    /* The widest lanes this processor has, capped by HX_FAN_LANES (fan_quad.h). */
+    int lanes;
+    if (fan_lanes(&lanes) != HX_OK)
+        return HX_EINVAL;
+#ifdef FAN_AVX512
+    if (lanes >= 8) {
+        /* Groups of eight interior vertices (else two groups of four). */
+        long no = (long) (nv / 8);
 #pragma omp parallel for schedule(static)
-        for (long g = 0; g < nq; g++) {
-            size_t i = 4 * (size_t) g;
-            if ((m->vflag[i] | m->vflag[i + 1] | m->vflag[i + 2] | m->vflag[i + 3]) == 0) {
-                tangent_vertex4(m, i, n, out->H);
+        for (long g = 0; g < no; g++) {
+            size_t i = 8 * (size_t) g;
+            uint64_t f;
+            memcpy(&f, m->vflag + i, sizeof f);
+            if (f == 0) {
+                tangent_vertex8(m, i, n, out->H);
                 continue;
             }
-            tangent_two(m, i, n, out->H);
-            tangent_two(m, i + 2, n, out->H);
+            tangent_four(m, i, n, out->H);
+            tangent_four(m, i + 4, n, out->H);
         }
-        done = 4 * (size_t) nq;
+        done = 8 * (size_t) no;
+    }
+#endif
+#ifdef FAN_AVX
+    if (lanes >= 4) {
+        /* Groups of four interior vertices (else two pairs); the rest below. */
+        long nq = (long) ((nv - done) / 4);
+#pragma omp parallel for schedule(static)
+        for (long g = 0; g < nq; g++)
+            tangent_four(m, done + 4 * (size_t) g, n, out->H);
+        done += 4 * (size_t) nq;
     }
 #endif
     long np = (long) ((nv - done) / 2);

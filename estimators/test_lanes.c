@@ -301,18 +301,26 @@ static size_t lanes_check_mesh(const mesh *m, const char *what)
         if (!isfinite(n[3 * i]))
             n[3 * i] = 0.0, n[3 * i + 1] = 0.0, n[3 * i + 2] = 1.0;
     long bad = 0, finite = 0;
-    double *H = tu_run("tangent", m, n, 12345.0);
-    for (size_t i = 0; H && i < m->nv; i++) {
-        double want = ref_tangent(m, i, n);
-        bad += !tu_same_bits(H[i], want);
-        finite += isfinite(H[i]);
+    const char *twidths[3];
+    int ntw = lanes_widths(twidths);
+    /* tangent: once per lane width (HX_FAN_LANES: 8, 4, 2 where the processor has them). */
+    for (int wi = 0; wi < ntw; wi++) {
+        HX_ASSERT(setenv("HX_FAN_LANES", twidths[wi], 1) == 0);
+        double *H = tu_run("tangent", m, n, 12345.0);
+        unsetenv("HX_FAN_LANES");
+        bad = finite = 0;
+        for (size_t i = 0; H && i < m->nv; i++) {
+            double want = ref_tangent(m, i, n);
+            bad += !tu_same_bits(H[i], want);
+            finite += isfinite(H[i]);
+        }
+        if (bad)
+            printf("FAIL detail: %s: tangent (lanes <= %s) differs from the scalar formula at %ld of %zu vertices\n",
+                   what, twidths[wi], bad, m->nv);
+        CHECK(bad == 0);
+        CHECK(finite > 0);
+        free(H);
     }
-    if (bad)
-        printf("FAIL detail: %s: tangent differs from the scalar formula at %ld of %zu vertices\n", what, bad,
-               m->nv);
-    CHECK(bad == 0);
-    CHECK(finite > 0);
-    free(H);
     const char *widths[3];
     int nwidths = lanes_widths(widths);
     for (int k = 0; k < 4; k++) {
