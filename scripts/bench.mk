@@ -10,7 +10,7 @@
 #                         sampler's sample+build at 1e5 and 1e6):
 #                         results/bench.tsv, results/bench.png/.pdf, results/bench-table1.tsv
 #                         (Table 1's timing column); exponents and targets (at 1e6 and
-#                         1e7) on stdout; 400 s near idle (load about 1) in a whole make
+#                         1e7) on stdout; 352 s near idle (load about 1) in a whole make
 #                         bench on a fresh clone (the previous plan: 479-580 s near idle,
 #                         721 s at a load of 5-7; the one before it 1513 s at 4-6)
 #   (then, when the peers are installed, make bench-peers: scripts/peers/peers.mk)
@@ -33,10 +33,10 @@
 #                         ratios hold only when the load was steady (the table header
 #                         has the load average before and after).  Without the peers it
 #                         prints one line saying they were skipped (docs/peers.md).
-#                         It took 182 s at 1e6 vertices near idle (210-223 s with C = 5;
+#                         It took 179 s at 1e6 vertices near idle (210-223 s with C = 5;
 #                         301 s at a load of 2-4; the old scheme, 5 CGAL processes and
 #                         10 MeshLab runs per surface: 1164 s at 3.7-4.0); the whole make
-#                         bench 637 s (10.6 minutes) near idle on a fresh clone, build
+#                         bench 579 s (9.7 minutes) near idle on a fresh clone, build
 #                         included (738-805 s with the previous plan, 1025 s loaded);
 #                         the timing of CGAL on a
 #                         subset is measured against the full run in docs/peers.md;

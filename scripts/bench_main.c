@@ -60,8 +60,8 @@
  * 10 s; no target judges them); a sampler that
  * does not support the surface is left out with a note on stdout (and a row with
  * status "unsupported").  --no-samplers skips this step.
- * With these defaults bin/bench's table took 400 s on this 2-core machine (load ~1;
- * the whole make bench with the peers, on a fresh clone with the build, 637 s; the
+ * With these defaults bin/bench's table took 352 s on this 2-core machine (load ~1;
+ * the whole make bench with the peers, on a fresh clone with the build, 579 s; the
  * previous plan, five runs for issue 7's rows at 1e7 and three for the slow
  * estimators no target judges, 479 and 738 s).
  *
