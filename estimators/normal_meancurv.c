@@ -81,35 +81,43 @@ __attribute__((noinline)) static void mc_vertex(const mesh *m, size_t i, double 
     v3_store(out + 3 * i, v3_scale(c.S, sigma / s));
 }
 
+/* The w lanes' normals (components tx, ty, tz) into out for vertices i .. i + w - 1,
+ * then the lanes with bit l of redo set redone by mc_vertex. */
+static inline void mc_store(const mesh *m, size_t i, int w, const double *tx, const double *ty, const double *tz,
+                            unsigned redo, double *out)
+{
+    double *o = out + 3 * i;
+    for (int l = 0; l < w; l++) {
+        o[3 * l] = tx[l];
+        o[3 * l + 1] = ty[l];
+        o[3 * l + 2] = tz[l];
+    }
+    for (int l = 0; redo && l < w; l++)
+        if (redo >> l & 1u)
+            mc_vertex(m, i + (size_t) l, out);
+}
+
 /* The lanes' end of mc_vertex: s = |S| and the upper bound tol sqrt(deg L2) in
  * the lanes; a lane with s above it is not flat (s > tol sqrt(deg L2) >= tol
  * sqrt(L2), the rounded bounds being monotone in deg), so it gets S sigma / s,
  * mc_vertex's operations; every other lane (degenerate, flat or near the
  * threshold: rare) is redone by mc_vertex, which decides exactly as before.    */
 #ifdef COTAN_AVX512
-__attribute__((target("avx512f,avx512vl"))) static void mc_oct(const mesh *m, size_t i, double *out)
+__attribute__((target("avx512f,avx512dq,avx512vl"))) static void mc_oct(const mesh *m, size_t i, double *out)
 {
     cotan_sums8 c;
     cotan_sums_oct(m, i, &c);
-    mc_f8 s = _mm512_sqrt_pd(mc_dot8(c.S, c.S));
-    mc_f8 degL2 = _mm512_mul_pd(_mm512_cvtepi32_pd(c.deg), c.L2); /* (double) deg exactly */
-    mc_f8 bound = _mm512_mul_pd(_mm512_set1_pd(MC_TOL), _mm512_sqrt_pd(degL2));
+    f8 s = _mm512_sqrt_pd(v3x8_dot(c.S, c.S));
+    f8 degL2 = _mm512_mul_pd(_mm512_cvtepi32_pd(c.deg), c.L2); /* (double) deg exactly */
+    f8 bound = _mm512_mul_pd(_mm512_set1_pd(MC_TOL), _mm512_sqrt_pd(degL2));
     unsigned redo = c.bad | _mm512_cmp_pd_mask(s, bound, _CMP_LE_OQ);
-    __mmask8 pos = _mm512_cmp_pd_mask(mc_dot8(c.S, c.N), _mm512_setzero_pd(), _CMP_GT_OQ);
-    mc_f8 q = _mm512_div_pd(_mm512_mask_blend_pd(pos, _mm512_set1_pd(-1.0), _mm512_set1_pd(1.0)), s);
+    __mmask8 pos = _mm512_cmp_pd_mask(v3x8_dot(c.S, c.N), _mm512_setzero_pd(), _CMP_GT_OQ);
+    f8 q = _mm512_div_pd(_mm512_mask_blend_pd(pos, _mm512_set1_pd(-1.0), _mm512_set1_pd(1.0)), s);
     double tx[8], ty[8], tz[8];
     _mm512_storeu_pd(tx, _mm512_mul_pd(c.S.x, q));
     _mm512_storeu_pd(ty, _mm512_mul_pd(c.S.y, q));
     _mm512_storeu_pd(tz, _mm512_mul_pd(c.S.z, q));
-    double *o = out + 3 * i;
-    for (int l = 0; l < 8; l++) {
-        o[3 * l] = tx[l];
-        o[3 * l + 1] = ty[l];
-        o[3 * l + 2] = tz[l];
-    }
-    for (int l = 0; redo && l < 8; l++)
-        if (redo >> l & 1u)
-            mc_vertex(m, i + (size_t) l, out);
+    mc_store(m, i, 8, tx, ty, tz, redo, out);
 }
 #endif
 
@@ -129,15 +137,7 @@ __attribute__((target("avx"))) static void mc_quad(const mesh *m, size_t i, doub
     _mm256_storeu_pd(tx, f4_mul(c.S.x, q));
     _mm256_storeu_pd(ty, f4_mul(c.S.y, q));
     _mm256_storeu_pd(tz, f4_mul(c.S.z, q));
-    double *o = out + 3 * i;
-    for (int l = 0; l < 4; l++) {
-        o[3 * l] = tx[l];
-        o[3 * l + 1] = ty[l];
-        o[3 * l + 2] = tz[l];
-    }
-    for (int l = 0; redo && l < 4; l++)
-        if (redo >> l & 1)
-            mc_vertex(m, i + (size_t) l, out);
+    mc_store(m, i, 4, tx, ty, tz, (unsigned) redo, out);
 }
 #endif
 

@@ -117,13 +117,8 @@ static void tangent_two(const mesh *m, size_t i, const double *n, double *H)
 FAN_AVX_FN void tangent_vertex4(const mesh *m, size_t i, const double *n, double *H)
 {
     const int *r[4];
-    int d[4], dmin = 1 << 30, dmax = 0;
-    for (int l = 0; l < 4; l++) {
-        r[l] = m->ring + m->ring_off[i + (size_t) l];
-        d[l] = mesh_ring_len(m, i + (size_t) l);
-        dmin = d[l] < dmin ? d[l] : dmin;
-        dmax = d[l] > dmax ? d[l] : dmax;
-    }
+    int d[4], dmin, dmax;
+    fan_group_rings(m, i, 4, r, d, &dmin, &dmax);
     const double *x = m->x;
     int v = (int) i;
     v3x4 P = v3x4_load(x, v, v + 1, v + 2, v + 3), N = v3x4_load(n, v, v + 1, v + 2, v + 3);
@@ -181,13 +176,8 @@ FAN_AVX_FN void tangent_four(const mesh *m, size_t i, const double *n, double *H
 FAN_AVX512_FN void tangent_vertex8(const mesh *m, size_t i, const double *n, double *H)
 {
     const int *r[8];
-    int d[8], dmin = 1 << 30, dmax = 0;
-    for (int l = 0; l < 8; l++) {
-        r[l] = m->ring + m->ring_off[i + (size_t) l];
-        d[l] = mesh_ring_len(m, i + (size_t) l);
-        dmin = d[l] < dmin ? d[l] : dmin;
-        dmax = d[l] > dmax ? d[l] : dmax;
-    }
+    int d[8], dmin, dmax;
+    fan_group_rings(m, i, 8, r, d, &dmin, &dmax);
     const double *x = m->x;
     int v = (int) i;
     v3x8 P = fo_load(x, v, v + 1, v + 2, v + 3, v + 4, v + 5, v + 6, v + 7);

@@ -26,7 +26,7 @@
  * per vertex with eight lanes), the rest being the face's other arithmetic and
  * the loads (issuing face j + 1's square root and division before the rest of
  * face j, by hand, gained nothing).  The points come by fan_quad.h's fq_load
- * (four) or two of them joined (eight, mc_load8).
+ * (four) and fo_load (eight).
  * cotan_sums_quad needs AVX (fan_have_avx), cotan_sums_oct AVX-512 F and VL
  * (cotan_have_avx512); both are compiled for those targets by attribute, the
  * rest of the build staying base x86-64.
@@ -88,13 +88,8 @@ COTAN_AVX_FN v3x4 cq_term4(v3x4 a, v3x4 b, f4 *cr_x, f4 *cr_y, f4 *cr_z, f4 *tw)
 COTAN_AVX_FN void cotan_sums_quad(const mesh *m, size_t i, cotan_sums4 *out)
 {
     const int *r[4];
-    int d[4], dmin = 1 << 30, dmax = 0;
-    for (int l = 0; l < 4; l++) {
-        r[l] = m->ring + m->ring_off[i + (size_t) l];
-        d[l] = mesh_ring_len(m, i + (size_t) l);
-        dmin = d[l] < dmin ? d[l] : dmin;
-        dmax = d[l] > dmax ? d[l] : dmax;
-    }
+    int d[4], dmin, dmax;
+    fan_group_rings(m, i, 4, r, d, &dmin, &dmax);
     const double *x = m->x;
     int v = (int) i;
     v3x4 P = fq_load(x, v, v + 1, v + 2, v + 3);
@@ -141,102 +136,59 @@ COTAN_AVX_FN void cotan_sums_quad(const mesh *m, size_t i, cotan_sums4 *out)
 }
 #endif
 
-#ifdef FAN_AVX
+#ifdef FAN_AVX512
 #define COTAN_AVX512 1
-#define COTAN_AVX512_FN __attribute__((target("avx512f,avx512vl"), always_inline)) static inline
-typedef __m512d mc_f8;
-typedef struct {
-    mc_f8 x, y, z;
-} mc_v3x8;
+/* The target includes fan.h's (F and DQ) so that its f8 and v3x8 helpers and
+ * fan_quad.h's fo_load inline here; VL for the 256-bit integer compare.       */
+#define COTAN_AVX512_FN __attribute__((target("avx512f,avx512dq,avx512vl"), always_inline)) static inline
 static inline int cotan_have_avx512(void)
 {
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+    return fan_have_avx512() && __builtin_cpu_supports("avx512vl");
 }
 
 typedef struct {
-    mc_v3x8 S, N;
-    mc_f8 L2;
+    v3x8 S, N;
+    f8 L2;
     __m256i deg;  /* the valences, lane l = vertex i + l */
     unsigned bad; /* bit l: lane l has a degenerate face */
 } cotan_sums8;
 
-/* Points x[3 q_l .. 3 q_l + 2], lane l = point l: fan_quad.h's fq_load for lanes
- * 0..3 and 4..7, joined.  Measured alternatives (bin/bench at 1e6, ns per
- * vertex of normal_meancurv): gathers (vpgatherdd for the ring slots, vgatherdpd
- * for the coordinates; the same values) 33.5 against 12.1; one masked 256-bit
- * load per point and a 4 x 4 transpose of 128-bit pieces 17.3; the same with
- * plain 256-bit loads (which read one double past the point, so past the array
- * for the last vertex) 12.0, no gain.                                          */
-COTAN_AVX512_FN mc_v3x8 mc_load8(const double *x, const int q[8])
-{
-    v3x4 lo = fq_load(x, q[0], q[1], q[2], q[3]), hi = fq_load(x, q[4], q[5], q[6], q[7]);
-    mc_v3x8 p = {_mm512_insertf64x4(_mm512_castpd256_pd512(lo.x), hi.x, 1),
-                 _mm512_insertf64x4(_mm512_castpd256_pd512(lo.y), hi.y, 1),
-                 _mm512_insertf64x4(_mm512_castpd256_pd512(lo.z), hi.z, 1)};
-    return p;
-}
-COTAN_AVX512_FN mc_v3x8 mc_sub8(mc_v3x8 a, mc_v3x8 b)
-{
-    mc_v3x8 r = {_mm512_sub_pd(a.x, b.x), _mm512_sub_pd(a.y, b.y), _mm512_sub_pd(a.z, b.z)};
-    return r;
-}
-COTAN_AVX512_FN mc_f8 mc_dot8(mc_v3x8 a, mc_v3x8 b)
-{
-    return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a.x, b.x), _mm512_mul_pd(a.y, b.y)),
-                         _mm512_mul_pd(a.z, b.z));
-}
-COTAN_AVX512_FN mc_v3x8 mc_cross8(mc_v3x8 a, mc_v3x8 b)
-{
-    mc_v3x8 r = {_mm512_sub_pd(_mm512_mul_pd(a.y, b.z), _mm512_mul_pd(a.z, b.y)),
-                 _mm512_sub_pd(_mm512_mul_pd(a.z, b.x), _mm512_mul_pd(a.x, b.z)),
-                 _mm512_sub_pd(_mm512_mul_pd(a.x, b.y), _mm512_mul_pd(a.y, b.x))};
-    return r;
-}
-
+/* The points come by fan_quad.h's fo_load (eight indices as arguments).  Measured
+ * alternatives (bin/bench at 1e6, ns per vertex of normal_meancurv): gathers
+ * (vpgatherdd for the ring slots, vgatherdpd for the coordinates; the same values)
+ * 33.5 against 12.1; one masked 256-bit load per point and a 4 x 4 transpose of
+ * 128-bit pieces 17.3.                                                           */
 COTAN_AVX512_FN void cotan_sums_oct(const mesh *m, size_t i, cotan_sums8 *out)
 {
     const double *x = m->x;
-    __m256i off = _mm256_loadu_si256((const __m256i *) (m->ring_off + i));
-    __m256i deg = _mm256_sub_epi32(_mm256_loadu_si256((const __m256i *) (m->ring_off + i + 1)), off);
-    int dv[8], dmax = 0;
-    _mm256_storeu_si256((__m256i *) dv, deg);
-    for (int l = 0; l < 8; l++)
-        dmax = dv[l] > dmax ? dv[l] : dmax;
     const int *r[8];
-    int q[8], dmin = 1 << 30;
-    for (int l = 0; l < 8; l++) {
-        r[l] = m->ring + m->ring_off[i + (size_t) l];
-        q[l] = (int) i + l;
-        dmin = dv[l] < dmin ? dv[l] : dmin;
-    }
-    mc_v3x8 P = mc_load8(x, q);
-    for (int l = 0; l < 8; l++)
-        q[l] = r[l][0];
-    mc_v3x8 a = mc_sub8(mc_load8(x, q), P);
-    mc_f8 a2 = mc_dot8(a, a), zero = _mm512_setzero_pd();
-    mc_v3x8 S = {zero, zero, zero}, N = S;
-    mc_f8 L2 = zero, one = _mm512_set1_pd(1.0);
+    int dv[8], dmin, dmax;
+    fan_group_rings(m, i, 8, r, dv, &dmin, &dmax);
+    __m256i deg = _mm256_loadu_si256((const __m256i *) dv);
+    int v = (int) i;
+    v3x8 P = fo_load(x, v, v + 1, v + 2, v + 3, v + 4, v + 5, v + 6, v + 7);
+#define CQ_FIRST(l) 0
+#define CQ_NEXT(l) j + 1
+#define CQ_WRAP(l) (j + 1 < dv[l] ? j + 1 : 0)
+    v3x8 a = v3x8_sub(FO_LOAD_RING(x, r, CQ_FIRST), P);
+    f8 a2 = v3x8_dot(a, a), zero = _mm512_setzero_pd();
+    v3x8 S = {zero, zero, zero}, N = S;
+    f8 L2 = zero, one = _mm512_set1_pd(1.0);
     __m512i negz = _mm512_set1_epi64(INT64_MIN); /* the sign bit: xor negates */
     __mmask8 bad = 0;
     for (int j = 0; j < dmax; j++) {
         __mmask8 valid = _mm256_cmplt_epi32_mask(_mm256_set1_epi32(j), deg);
         /* Q_{j+1}, Q_0 for the last face (and past the valence: any point). */
-        if (j + 1 < dmin)
-            for (int l = 0; l < 8; l++)
-                q[l] = r[l][j + 1];
-        else
-            for (int l = 0; l < 8; l++)
-                q[l] = r[l][j + 1 < dv[l] ? j + 1 : 0];
-        mc_v3x8 b = mc_sub8(mc_load8(x, q), P);
-        mc_f8 b2 = mc_dot8(b, b);
-        mc_v3x8 c = mc_sub8(b, a);
-        mc_v3x8 cr = mc_cross8(a, b);
-        mc_f8 tw = _mm512_sqrt_pd(mc_dot8(cr, cr));
+        v3x8 b = v3x8_sub(j + 1 < dmin ? FO_LOAD_RING(x, r, CQ_NEXT) : FO_LOAD_RING(x, r, CQ_WRAP), P);
+        f8 b2 = v3x8_dot(b, b);
+        v3x8 c = v3x8_sub(b, a);
+        v3x8 cr = v3x8_cross(a, b);
+        f8 tw = _mm512_sqrt_pd(v3x8_dot(cr, cr));
         bad |= _mm512_mask_cmp_pd_mask(valid, tw, zero, _CMP_NGT_UQ);
-        mc_f8 itw = _mm512_div_pd(one, tw);
-        mc_f8 cot_qj = _mm512_mul_pd(
-            _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(mc_dot8(a, c)), negz)), itw);
-        mc_f8 cot_qj1 = _mm512_mul_pd(mc_dot8(b, c), itw);
+        f8 itw = _mm512_div_pd(one, tw);
+        f8 cot_qj = _mm512_mul_pd(
+            _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(v3x8_dot(a, c)), negz)), itw);
+        f8 cot_qj1 = _mm512_mul_pd(v3x8_dot(b, c), itw);
         S.x = _mm512_mask_add_pd(S.x, valid, S.x,
                                  _mm512_add_pd(_mm512_mul_pd(a.x, cot_qj1), _mm512_mul_pd(b.x, cot_qj)));
         S.y = _mm512_mask_add_pd(S.y, valid, S.y,
@@ -250,6 +202,9 @@ COTAN_AVX512_FN void cotan_sums_oct(const mesh *m, size_t i, cotan_sums8 *out)
         a = b;
         a2 = b2;
     }
+#undef CQ_FIRST
+#undef CQ_NEXT
+#undef CQ_WRAP
     out->S = S;
     out->N = N;
     out->L2 = L2;

@@ -96,6 +96,21 @@ double fan_tan_weights(int deg, const double *ang, double mult, double *w);
 
 double fan_gauss_quad(int deg, const double *k, const double *w, const double *wt, double *H);
 
+/* The rings of the w vertices i .. i + w - 1 of a lane group: r[l] the ring of
+ * vertex i + l, d[l] its valence, and their smallest and largest. */
+static inline void fan_group_rings(const mesh *m, size_t i, int w, const int **r, int *d, int *dmin, int *dmax)
+{
+    int lo = 1 << 30, hi = 0;
+    for (int l = 0; l < w; l++) {
+        r[l] = m->ring + m->ring_off[i + (size_t) l];
+        d[l] = mesh_ring_len(m, i + (size_t) l);
+        lo = d[l] < lo ? d[l] : lo;
+        hi = d[l] > hi ? d[l] : hi;
+    }
+    *dmin = lo;
+    *dmax = hi;
+}
+
 static inline int fan_nfaces(const mesh *m, size_t i)
 {
     int deg = mesh_ring_len(m, i);
