@@ -35,7 +35,10 @@
  * (HX_FAN_LANES=4 and 2).  At 1e7 vertices (--repeats 3):
  * 74.1 -> 12.2 ns, 14.3 -> 2.4 times the floor.  Delaunay sampler at 1e6
  * (irregular valences, --repeats 5, two runs each): 97 .. 138 -> 26 .. 27 ns
- * per vertex (touch 13 .. 19 ns on that mesh).                                  */
+ * per vertex (touch 13 .. 19 ns on that mesh).  With the eight points passed to
+ * fo_load as arguments instead of through a stack array (cotan_quad.h): 12.3 ->
+ * 10.4 ns at 1e6, 2.7 -> 2.3 times the floor (4.5 ns; two alternating runs, --repeats
+ * 5, near idle).                                                                  */
 #include "estimator.h"
 
 #include "../harness/cotan.h"

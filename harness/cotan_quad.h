@@ -21,7 +21,7 @@
  * Why lanes: a face costs a square root, a division and some fifty other
  * operations, and a packed operation costs about what a scalar one does (measured
  * here: 2.1 ns per square root and 1.1 per division, 4 or 8 lanes alike), so
- * every lane shares them.  Eight lanes take about 12 ns per vertex, four 26, one
+ * every lane shares them.  Eight lanes take about 10.4 ns per vertex, four 26, one
  * 56 (bin/bench, see normal_meancurv.c): above the divider's share (about 3 ns
  * per vertex with eight lanes), the rest being the face's other arithmetic and
  * the loads (issuing face j + 1's square root and division before the rest of
@@ -156,8 +156,8 @@ typedef struct {
 /* The points come by fan_quad.h's fo_load (eight indices as arguments).  Measured
  * alternatives (bin/bench at 1e6, ns per vertex of normal_meancurv): gathers
  * (vpgatherdd for the ring slots, vgatherdpd for the coordinates; the same values)
- * 33.5 against 12.1; one masked 256-bit load per point and a 4 x 4 transpose of
- * 128-bit pieces 17.3.                                                           */
+ * 33.5 against 12.1 (an array of indices then; 10.4 with fo_load); one masked
+ * 256-bit load per point and a 4 x 4 transpose of 128-bit pieces 17.3.         */
 COTAN_AVX512_FN void cotan_sums_oct(const mesh *m, size_t i, cotan_sums8 *out)
 {
     const double *x = m->x;
